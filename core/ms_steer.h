@@ -1,0 +1,99 @@
+/* ms_steer.h - the fixed-point steering core: demand + speed -> per-wheel angles.
+ *
+ * One call of ms_steer_step() per fixed time step (the step length is fixed at
+ * init).  Integer arithmetic only; no globals, no allocation, no I/O: the state
+ * is the caller's ms_steer struct.  Time is an argument (microseconds on any
+ * monotonic clock, wrap-around safe).
+ *
+ * Per step: supervision of the inputs -> mapping (linear or Ackermann) ->
+ * speed-dependent all-wheel-steer blend -> saturation at each wheel's
+ * mechanical limit -> per-wheel slew-rate limit.
+ */
+#ifndef MS_STEER_H
+#define MS_STEER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "ms_config.h"
+#include "ms_fixed.h"
+
+typedef enum {
+    MS_MAP_LINEAR = 0,      /* every wheel in proportion to its own maximum */
+    MS_MAP_ACKERMANN = 1    /* axle 1 inner from the demand, the rest by METHOD.md eq. 5.4/5.5 */
+} ms_mapping;
+
+typedef enum {
+    MS_DEMAND_FRACTION = 0, /* value = signed fraction of full lock, [-1, 1], + = left */
+    MS_DEMAND_ANGLE = 1     /* value = angle of axle 1's inner wheel in rad, + = left */
+} ms_demand_kind;
+
+/* Status bits of ms_steer_output.status. */
+#define MS_ST_SAFE            0x0001u  /* safe state active: fronts hold, rears ramp to 0 */
+#define MS_ST_DEMAND_TIMEOUT  0x0002u  /* no fresh demand within demand_timeout_us */
+#define MS_ST_DEMAND_RANGE    0x0004u  /* demand outside its allowed range */
+#define MS_ST_SPEED_MISSING   0x0008u  /* speed signal invalid or older than speed_timeout_us */
+#define MS_ST_SPEED_RANGE     0x0010u  /* speed outside [-speed_max, speed_max] */
+#define MS_ST_SATURATED       0x0020u  /* some wheel clipped at its mechanical limit this step */
+#define MS_ST_RATE_LIMITED    0x0040u  /* some wheel slew-limited this step */
+#define MS_ST_REAR_FADED      0x0080u  /* low-speed-only axles not at full authority */
+#define MS_ST_BAD_INPUT       0x0100u  /* in == NULL, unknown mode or demand kind */
+
+typedef struct {
+    uint32_t step_us;              /* fixed step length, > 0 */
+    uint32_t demand_timeout_us;    /* demand older than this -> safe state */
+    uint32_t speed_timeout_us;     /* speed older than this -> safe state */
+    ms_q16_t speed_max_mps;        /* |speed| beyond this -> out of range */
+    ms_q16_t aws_fade_start_mps;   /* rear authority 1 up to here (rising speed) */
+    ms_q16_t aws_fade_end_mps;     /* rear authority 0 from here (rising speed) */
+    ms_q16_t aws_hysteresis_mps;   /* falling speed uses the thresholds shifted down by this */
+} ms_steer_params;
+
+typedef struct {
+    ms_demand_kind demand_kind;
+    ms_q29_t demand;               /* see ms_demand_kind */
+    uint32_t demand_time_us;       /* when the demand was produced/received */
+    bool speed_valid;              /* false: the speed signal is missing */
+    ms_q16_t speed_mps;            /* vehicle speed, + forward */
+    uint32_t speed_time_us;        /* when the speed was produced/received */
+    ms_mapping mapping;
+} ms_steer_input;
+
+typedef struct {
+    ms_q29_t angle_rad[MS_MAX_AXLES][MS_WHEELS_PER_AXLE];  /* command per wheel, ISO sign */
+    ms_q29_t rear_authority;       /* blend factor of the low-speed-only axles, [0, 1] */
+    uint32_t status;               /* MS_ST_* */
+} ms_steer_output;
+
+/* Caller-owned state.  Fields are private to ms_steer.c. */
+typedef struct {
+    ms_steer_cfg cfg;
+    ms_steer_params par;
+    ms_q29_t ack_k_q29[MS_MAX_AXLES];          /* reserved for the Ackermann constants */
+    ms_q16_t ack_w_over_l_q16[MS_MAX_AXLES];
+    ms_q29_t angle_rad[MS_MAX_AXLES][MS_WHEELS_PER_AXLE];  /* last command */
+    ms_q29_t rear_authority;
+    bool fading_down;                          /* hysteresis branch */
+    bool started;
+    uint32_t last_status;
+} ms_steer;
+
+typedef enum {
+    MS_STEER_OK = 0,
+    MS_STEER_E_CONFIG,             /* the configuration failed ms_config_validate() */
+    MS_STEER_E_PARAMS              /* step_us == 0, fade thresholds out of order, ... */
+} ms_steer_init_result;
+
+/* Validate cfg and params and put the core in its reset state (all wheels 0). */
+ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const ms_steer_params *par);
+
+/* Return to the reset state (all wheels 0) keeping configuration and params. */
+void ms_steer_reset(ms_steer *s);
+
+/* One fixed step at time now_us: fills *out and returns out->status. */
+uint32_t ms_steer_step(ms_steer *s, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out);
+
+/* Defaults for the reference 8x8 (10 ms step, 80 km/h limit region, ...). */
+extern const ms_steer_params ms_steer_params_default;
+
+#endif
