@@ -48,7 +48,7 @@ else
     echo "SKIPPED [m32] $t: no 32-bit toolchain (install gcc-multilib)"; skip=$((skip + 1))
   done
 fi
-for s in $MS_TEST_SCRIPTS; do run_one script sh "$s"; done
+for s in $MS_TEST_SCRIPTS; do run_one script bash "$s"; done
 
 echo "$pass passed, $fail failed, $skip skipped"
 [ "$fail" -eq 0 ]
