@@ -1,0 +1,41 @@
+/* ms_rmath.h - libm calls of the scalar type ms_real (double or float).
+ *
+ * The vehicle model calls these wrappers so that a -DMS_REAL_FLOAT build uses
+ * the single-precision functions (sinf, ...) and never promotes to double.
+ */
+#ifndef MS_RMATH_H
+#define MS_RMATH_H
+
+#include <math.h>
+
+#include "ms_real.h"
+
+#ifdef MS_REAL_FLOAT
+static inline ms_real ms_sin(ms_real x) { return sinf(x); }
+static inline ms_real ms_cos(ms_real x) { return cosf(x); }
+static inline ms_real ms_atan(ms_real x) { return atanf(x); }
+static inline ms_real ms_atan2(ms_real y, ms_real x) { return atan2f(y, x); }
+static inline ms_real ms_sqrt(ms_real x) { return sqrtf(x); }
+static inline ms_real ms_exp(ms_real x) { return expf(x); }
+static inline ms_real ms_fabs(ms_real x) { return fabsf(x); }
+#else
+static inline ms_real ms_sin(ms_real x) { return sin(x); }
+static inline ms_real ms_cos(ms_real x) { return cos(x); }
+static inline ms_real ms_atan(ms_real x) { return atan(x); }
+static inline ms_real ms_atan2(ms_real y, ms_real x) { return atan2(y, x); }
+static inline ms_real ms_sqrt(ms_real x) { return sqrt(x); }
+static inline ms_real ms_exp(ms_real x) { return exp(x); }
+static inline ms_real ms_fabs(ms_real x) { return fabs(x); }
+#endif
+
+/* Finite test that works for both widths without relying on isfinite's macro promotion. */
+static inline int ms_isfinite(ms_real x) { return isfinite(x) ? 1 : 0; }
+
+static inline ms_real ms_min(ms_real a, ms_real b) { return a < b ? a : b; }
+static inline ms_real ms_max(ms_real a, ms_real b) { return a > b ? a : b; }
+static inline ms_real ms_clamp(ms_real x, ms_real lo, ms_real hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+#define MS_PI MS_R(3.14159265358979323846)
+#define MS_G_MPS2 MS_R(9.80665)   /* standard gravity */
+
+#endif

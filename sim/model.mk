@@ -1,0 +1,1 @@
+# sim/: steady-turn maneuver, circle fits, trace recorder, parameter files.

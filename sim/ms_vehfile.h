@@ -1,0 +1,37 @@
+/* ms_vehfile.h - vehicle parameter files (plain text, [sections], key = value).
+ *
+ *   [vehicle]  whole-vehicle keys (names of ms_vehicle_params, units in the name)
+ *   [axle1] .. [axleN]  per-axle keys (ms_axle_params)
+ *   [tire]     file = name.tir  (relative to the vehicle file's directory), optional
+ * '#' and ';' start comments.  Every key the model uses must be present exactly
+ * once; unknown keys are rejected (a misspelt key must not silently fall back).
+ */
+#ifndef MS_VEHFILE_H
+#define MS_VEHFILE_H
+
+#include <stddef.h>
+
+#include "ms_vehicle.h"
+
+/* Parse a vehicle file into *p (tire left untouched unless [tire] file = is given,
+ * then that .tir is loaded).  Returns 0, or -1 with "file:line: why" in err. */
+int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t errlen);
+
+/* Parse from a string (name used in messages); tire file paths relative to base_dir. */
+int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
+                     ms_vehicle_params *p, char *err, size_t errlen);
+
+/* Set one parameter by its file key: "mass_kg", "axle2.x_m", "tire.LKY", ...
+ * Returns 0, or -1 when the key is unknown (value not range-checked here:
+ * ms_vehicle_check does that). */
+int ms_vehicle_param_set(ms_vehicle_params *p, const char *key, double value);
+
+/* Read one parameter by its file key into *value; -1 when unknown. */
+int ms_vehicle_param_get(const ms_vehicle_params *p, const char *key, double *value);
+
+/* Write *p as a vehicle file whose [tire] section references tire_file (may be
+ * NULL: no [tire] section); temp file + rename.  Returns 0 or -1 with err. */
+int ms_vehfile_write(const char *path, const ms_vehicle_params *p, const char *tire_file,
+                     char *err, size_t errlen);
+
+#endif
