@@ -1,0 +1,14 @@
+# Maneuvers (issue 4): DLC/SLC course and cost, eq. 5.1, the lane-change runner,
+# the SVG writer and the maneuver plots.  Owned by the maneuver work.
+SIM_SRCS += sim/ms_course.c sim/ms_lanefn.c sim/ms_svg.c
+
+# The pure tests link only the objects they test, so they build while others'
+# parts of libmssim are in progress.
+
+TESTS += $(BUILD)/tests/test_course $(BUILD)/tests/test_lanefn $(BUILD)/tests/test_svg
+$(BUILD)/tests/test_course: $(call obj,tests/maneuver/test_course.c sim/ms_course.c)
+	$(LINK)
+$(BUILD)/tests/test_lanefn: $(call obj,tests/maneuver/test_lanefn.c sim/ms_lanefn.c)
+	$(LINK)
+$(BUILD)/tests/test_svg: $(call obj,tests/maneuver/test_svg.c sim/ms_svg.c)
+	$(LINK)

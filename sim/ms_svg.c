@@ -1,0 +1,387 @@
+/* ms_svg.c - the SVG plot writer (see ms_svg.h). */
+#include "ms_svg.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+static void out(ms_svg *s, const char *fmt, ...)
+{
+    if (s->failed || !s->f)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vfprintf(s->f, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        s->failed = true;
+}
+
+/* Text content and attribute values: escape the five XML specials. */
+static void out_escaped(ms_svg *s, const char *t)
+{
+    for (const char *c = t ? t : ""; *c; c++) {
+        switch (*c) {
+        case '<': out(s, "&lt;"); break;
+        case '>': out(s, "&gt;"); break;
+        case '&': out(s, "&amp;"); break;
+        case '"': out(s, "&quot;"); break;
+        case '\'': out(s, "&apos;"); break;
+        default:
+            /* control characters are not allowed in XML 1.0 */
+            if ((unsigned char)*c >= 0x20 || *c == '\n' || *c == '\t')
+                out(s, "%c", *c);
+        }
+    }
+}
+
+static void copy_str(char *dst, size_t n, const char *src)
+{
+    size_t i = 0;
+    for (; src && src[i] && i + 1 < n; i++)
+        dst[i] = src[i];
+    dst[i] = '\0';
+}
+
+bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const char *title)
+{
+    memset(s, 0, sizeof *s);
+    if (!path || strlen(path) >= MS_SVG_PATH_MAX || width_px <= 0 || height_px <= 0) {
+        s->failed = true;
+        return false;
+    }
+    copy_str(s->path, sizeof s->path, path);
+    snprintf(s->tmp, sizeof s->tmp, "%s.tmp", path);
+    s->f = fopen(s->tmp, "w");
+    if (!s->f) {
+        s->failed = true;
+        return false;
+    }
+    out(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    out(s, "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%d\" height=\"%d\" "
+           "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n",
+        width_px, height_px, width_px, height_px);
+    out(s, "<title>");
+    out_escaped(s, title);
+    out(s, "</title>\n<rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" fill=\"white\"/>\n", width_px, height_px);
+    return !s->failed;
+}
+
+static void end_panel(ms_svg *s)
+{
+    if (s->n_panels > 0)
+        out(s, "</g>\n");
+}
+
+bool ms_svg_close(ms_svg *s)
+{
+    if (!s->f)
+        return false;
+    end_panel(s);
+    out(s, "</svg>\n");
+    if (fflush(s->f) != 0)
+        s->failed = true;
+    if (fclose(s->f) != 0)
+        s->failed = true;
+    s->f = NULL;
+    if (s->failed) {
+        remove(s->tmp);
+        return false;
+    }
+    if (rename(s->tmp, s->path) != 0) {
+        remove(s->tmp);
+        s->failed = true;
+        return false;
+    }
+    return true;
+}
+
+void ms_svg_abort(ms_svg *s)
+{
+    if (s->f) {
+        fclose(s->f);
+        s->f = NULL;
+        remove(s->tmp);
+    }
+    s->failed = true;
+}
+
+double ms_svg_px(const ms_svg *s, double x)
+{
+    return s->px + (x - s->x0) / (s->x1 - s->x0) * s->pw;
+}
+
+double ms_svg_py(const ms_svg *s, double y)
+{
+    return s->py + s->ph - (y - s->y0) / (s->y1 - s->y0) * s->ph;
+}
+
+/* Tick step: 1, 2 or 5 times a power of ten giving about n_target intervals. */
+static double tick_step(double span, int n_target)
+{
+    double raw = span / n_target;
+    double p = pow(10.0, floor(log10(raw)));
+    double m = raw / p;
+    double k = m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0;
+    return k * p;
+}
+
+void ms_svg_nice_range(double *lo, double *hi)
+{
+    if (!isfinite(*lo) || !isfinite(*hi) || *lo > *hi) {
+        *lo = 0.0;
+        *hi = 1.0;
+        return;
+    }
+    if (*hi - *lo < 1e-12 * (fabs(*lo) + fabs(*hi)) || *hi == *lo) {
+        double d = *lo == 0.0 ? 1.0 : fabs(*lo) * 0.1;
+        *lo -= d;
+        *hi += d;
+    }
+    double st = tick_step(*hi - *lo, 6);
+    *lo = floor(*lo / st + 1e-9) * st;
+    *hi = ceil(*hi / st - 1e-9) * st;
+}
+
+void ms_svg_extend_range(double *lo, double *hi, const double *v, size_t stride, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        double a = v[i * stride];
+        if (!isfinite(a))
+            continue;
+        if (!(a >= *lo))
+            *lo = a;
+        if (!(a <= *hi))
+            *hi = a;
+    }
+}
+
+static void fmt_tick(char *buf, size_t n, double v, double step)
+{
+    if (fabs(v) < step * 1e-6)
+        v = 0.0;  /* no "-0" or "1e-17" */
+    int dec = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+    if (dec > 6)
+        dec = 6;
+    snprintf(buf, n, "%.*f", dec, v);
+}
+
+void ms_svg_panel(ms_svg *s, double px, double py, double pw, double ph, double x0, double x1, double y0,
+                  double y1, const char *title, const char *xlabel, const char *ylabel)
+{
+    end_panel(s);
+    if (!(x1 > x0) || !isfinite(x0) || !isfinite(x1)) {
+        x0 = 0.0;
+        x1 = 1.0;
+    }
+    if (!(y1 > y0) || !isfinite(y0) || !isfinite(y1)) {
+        y0 = 0.0;
+        y1 = 1.0;
+    }
+    s->px = px; s->py = py; s->pw = pw; s->ph = ph;
+    s->x0 = x0; s->x1 = x1; s->y0 = y0; s->y1 = y1;
+    s->n_leg = 0;
+    int id = ++s->n_panels;
+    out(s, "<g id=\"panel%d\">\n", id);
+    out(s, "<clipPath id=\"clip%d\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>\n", id,
+        px, py, pw, ph);
+    out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"#fcfcfc\" stroke=\"none\"/>\n", px, py,
+        pw, ph);
+
+    /* grid, ticks and tick labels */
+    double sx = tick_step(x1 - x0, 8), sy = tick_step(y1 - y0, 6);
+    char buf[48];
+    for (int i = 0; i < 1000; i++) {
+        double v = (ceil(x0 / sx - 1e-9) + i) * sx;
+        if (v > x1 + sx * 1e-9)
+            break;
+        double X = ms_svg_px(s, v);
+        out(s, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#dddddd\" stroke-width=\"1\"/>\n", X, py,
+            X, py + ph);
+        out(s, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"black\" stroke-width=\"1\"/>\n", X,
+            py + ph, X, py + ph + 5);
+        fmt_tick(buf, sizeof buf, v, sx);
+        out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%s</text>\n", X, py + ph + 18, buf);
+    }
+    for (int i = 0; i < 1000; i++) {
+        double v = (ceil(y0 / sy - 1e-9) + i) * sy;
+        if (v > y1 + sy * 1e-9)
+            break;
+        double Y = ms_svg_py(s, v);
+        out(s, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#dddddd\" stroke-width=\"1\"/>\n", px, Y,
+            px + pw, Y);
+        out(s, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"black\" stroke-width=\"1\"/>\n", px - 5,
+            Y, px, Y);
+        fmt_tick(buf, sizeof buf, v, sy);
+        out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n", px - 8, Y + 4, buf);
+    }
+    out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"none\" stroke=\"black\" "
+           "stroke-width=\"1\"/>\n", px, py, pw, ph);
+    out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\">", px + pw / 2,
+        py - 8);
+    out_escaped(s, title);
+    out(s, "</text>\n<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">", px + pw / 2, py + ph + 36);
+    out_escaped(s, xlabel);
+    double yl = py + ph / 2, xl = px - 52;
+    out(s, "</text>\n<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\" transform=\"rotate(-90 %.2f %.2f)\">", xl, yl,
+        xl, yl);
+    out_escaped(s, ylabel);
+    out(s, "</text>\n");
+}
+
+static void add_legend(ms_svg *s, const char *label, const char *color, const char *dash, ms_svg_leg_kind kind)
+{
+    if (!label || s->n_leg >= MS_SVG_LEGEND_MAX)
+        return;
+    ms_svg_leg *l = &s->leg[s->n_leg++];
+    copy_str(l->label, sizeof l->label, label);
+    copy_str(l->color, sizeof l->color, color);
+    copy_str(l->dash, sizeof l->dash, dash ? dash : "");
+    l->kind = kind;
+}
+
+static void stroke_attrs(ms_svg *s, const char *color, double width_px, const char *dash)
+{
+    out(s, " fill=\"none\" stroke=\"");
+    out_escaped(s, color);
+    out(s, "\" stroke-width=\"%.2f\" stroke-linejoin=\"round\"", width_px);
+    if (dash && *dash) {
+        out(s, " stroke-dasharray=\"");
+        out_escaped(s, dash);
+        out(s, "\"");
+    }
+}
+
+void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n, const char *color,
+                 double width_px, const char *dash, const char *label)
+{
+    bool open = false;
+    double lx = 0.0, ly = 0.0;
+    out(s, "<g clip-path=\"url(#clip%d)\">\n", s->n_panels);
+    for (size_t i = 0; i < n; i++) {
+        double a = x[i * xs], b = y[i * ys];
+        if (!isfinite(a) || !isfinite(b)) {
+            if (open)
+                out(s, "\"/>\n");
+            open = false;
+            continue;
+        }
+        double X = ms_svg_px(s, a), Y = ms_svg_py(s, b);
+        /* keep far-off points bounded so the numbers stay printable */
+        if (X < -1e5) X = -1e5;
+        if (X > 1e5) X = 1e5;
+        if (Y < -1e5) Y = -1e5;
+        if (Y > 1e5) Y = 1e5;
+        if (!open) {
+            out(s, "<polyline");
+            stroke_attrs(s, color, width_px, dash);
+            out(s, " points=\"%.2f,%.2f", X, Y);
+            open = true;
+            lx = X;
+            ly = Y;
+            continue;
+        }
+        /* thin the points: sub-0.3-px steps are invisible, except the last point */
+        if (fabs(X - lx) < 0.3 && fabs(Y - ly) < 0.3 && i + 1 < n)
+            continue;
+        out(s, " %.2f,%.2f", X, Y);
+        lx = X;
+        ly = Y;
+    }
+    if (open)
+        out(s, "\"/>\n");
+    out(s, "</g>\n");
+    add_legend(s, label, color, dash, MS_SVG_LEG_LINE);
+}
+
+void ms_svg_band(ms_svg *s, double x0, double x1, double ylo, double yhi, const char *fill, double opacity,
+                 const char *label)
+{
+    double X0 = ms_svg_px(s, x0), X1 = ms_svg_px(s, x1), Y0 = ms_svg_py(s, yhi), Y1 = ms_svg_py(s, ylo);
+    out(s, "<rect clip-path=\"url(#clip%d)\" x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"",
+        s->n_panels, fmin(X0, X1), fmin(Y0, Y1), fabs(X1 - X0), fabs(Y1 - Y0));
+    out_escaped(s, fill);
+    out(s, "\" fill-opacity=\"%.3f\" stroke=\"none\"/>\n", opacity);
+    add_legend(s, label, fill, NULL, MS_SVG_LEG_BAND);
+}
+
+static void marker_at(ms_svg *s, double X, double Y, const char *color, char shape, double r)
+{
+    if (shape == 'o') {
+        out(s, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%.2f\"", X, Y, r);
+        stroke_attrs(s, color, 1.5, NULL);
+        out(s, "/>\n");
+    } else {
+        out(s, "<path d=\"M%.2f %.2fL%.2f %.2fM%.2f %.2fL%.2f %.2f\"", X - r, Y - r, X + r, Y + r, X - r, Y + r,
+            X + r, Y - r);
+        stroke_attrs(s, color, 1.5, NULL);
+        out(s, "/>\n");
+    }
+}
+
+void ms_svg_markers(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n, const char *color,
+                    char shape, double size_px, const char *label)
+{
+    out(s, "<g clip-path=\"url(#clip%d)\">\n", s->n_panels);
+    for (size_t i = 0; i < n; i++) {
+        double a = x[i * xs], b = y[i * ys];
+        if (isfinite(a) && isfinite(b))
+            marker_at(s, ms_svg_px(s, a), ms_svg_py(s, b), color, shape, size_px / 2);
+    }
+    out(s, "</g>\n");
+    add_legend(s, label, color, shape == 'o' ? "o" : "x", MS_SVG_LEG_MARK);
+}
+
+void ms_svg_circle(ms_svg *s, double cx, double cy, double r, const char *color, const char *dash,
+                   const char *label)
+{
+    if (!isfinite(cx) || !isfinite(cy) || !isfinite(r) || r <= 0.0)
+        return;
+    double rx = r / (s->x1 - s->x0) * s->pw, ry = r / (s->y1 - s->y0) * s->ph;
+    out(s, "<ellipse clip-path=\"url(#clip%d)\" cx=\"%.2f\" cy=\"%.2f\" rx=\"%.2f\" ry=\"%.2f\"", s->n_panels,
+        ms_svg_px(s, cx), ms_svg_py(s, cy), rx, ry);
+    stroke_attrs(s, color, 1.5, dash);
+    out(s, "/>\n");
+    add_legend(s, label, color, dash, MS_SVG_LEG_LINE);
+}
+
+void ms_svg_text(ms_svg *s, double x, double y, const char *anchor, const char *text)
+{
+    out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"", ms_svg_px(s, x), ms_svg_py(s, y));
+    out_escaped(s, anchor ? anchor : "start");
+    out(s, "\">");
+    out_escaped(s, text);
+    out(s, "</text>\n");
+}
+
+void ms_svg_legend(ms_svg *s, int where)
+{
+    if (s->n_leg == 0)
+        return;
+    size_t longest = 0;
+    for (int i = 0; i < s->n_leg; i++)
+        if (strlen(s->leg[i].label) > longest)
+            longest = strlen(s->leg[i].label);
+    double w = 40.0 + 7.0 * (double)longest, h = 8.0 + 16.0 * s->n_leg;
+    double x = where == 1 ? s->px + 8 : s->px + s->pw - w - 8, y = s->py + 8;
+    out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"white\" fill-opacity=\"0.85\" "
+           "stroke=\"#888888\"/>\n", x, y, w, h);
+    for (int i = 0; i < s->n_leg; i++) {
+        const ms_svg_leg *l = &s->leg[i];
+        double ly = y + 12.0 + 16.0 * i;
+        if (l->kind == MS_SVG_LEG_BAND) {
+            out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"22\" height=\"10\" fill=\"", x + 6, ly - 5);
+            out_escaped(s, l->color);
+            out(s, "\" fill-opacity=\"0.5\"/>\n");
+        } else if (l->kind == MS_SVG_LEG_MARK) {
+            marker_at(s, x + 17, ly, l->color, l->dash[0] == 'o' ? 'o' : 'x', 4);
+        } else {
+            out(s, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\"", x + 6, ly, x + 28, ly);
+            stroke_attrs(s, l->color, 2.0, l->dash);
+            out(s, "/>\n");
+        }
+        out(s, "<text x=\"%.2f\" y=\"%.2f\">", x + 34, ly + 4);
+        out_escaped(s, l->label);
+        out(s, "</text>\n");
+    }
+}

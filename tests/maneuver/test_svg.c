@@ -1,0 +1,191 @@
+/* test_svg.c - the SVG writer: mapping, ticks, escaping, atomic write, and that
+ * the output parses (xmllint) and renders (rsvg-convert) when those tools exist. */
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "ms_svg.h"
+#include "ms_test.h"
+
+static char dir[64];
+
+static int file_exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+static char *slurp(const char *p)
+{
+    FILE *f = fopen(p, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+        free(b);
+        b = NULL;
+    }
+    if (b)
+        b[n] = '\0';
+    fclose(f);
+    return b;
+}
+
+static int tool_exists(const char *name)
+{
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
+    return system(cmd) == 0;
+}
+
+static void test_mapping(void)
+{
+    ms_svg s;
+    char path[128];
+    snprintf(path, sizeof path, "%s/map.svg", dir);
+    MS_CHECK(ms_svg_open(&s, path, 400, 300, "map"));
+    ms_svg_panel(&s, 50, 20, 300, 200, -10, 10, 0, 4, "t", "x (m)", "y (m)");
+    MS_CHECK_NEAR(ms_svg_px(&s, -10), 50, 1e-12);
+    MS_CHECK_NEAR(ms_svg_px(&s, 0), 200, 1e-12);
+    MS_CHECK_NEAR(ms_svg_px(&s, 10), 350, 1e-12);
+    MS_CHECK_NEAR(ms_svg_py(&s, 0), 220, 1e-12);   /* y grows upwards */
+    MS_CHECK_NEAR(ms_svg_py(&s, 4), 20, 1e-12);
+    MS_CHECK(ms_svg_close(&s));
+}
+
+static void test_nice_range(void)
+{
+    double lo = 0.3, hi = 9.7;
+    ms_svg_nice_range(&lo, &hi);
+    MS_CHECK_NEAR(lo, 0.0, 1e-12);
+    MS_CHECK_NEAR(hi, 10.0, 1e-12);
+    lo = -0.013; hi = 0.052;
+    ms_svg_nice_range(&lo, &hi);
+    MS_CHECK_NEAR(lo, -0.02, 1e-12);
+    MS_CHECK_NEAR(hi, 0.06, 1e-12);
+    lo = 5.0; hi = 5.0;   /* a constant series still gets a non-empty range */
+    ms_svg_nice_range(&lo, &hi);
+    MS_CHECK(lo < 5.0 && hi > 5.0);
+    lo = INFINITY; hi = -INFINITY;   /* an empty series */
+    ms_svg_nice_range(&lo, &hi);
+    MS_CHECK(lo < hi);
+    const double v[5] = { 3, NAN, -2, 7, 1 };
+    lo = INFINITY; hi = -INFINITY;
+    ms_svg_extend_range(&lo, &hi, v, 1, 5);
+    MS_CHECK_NEAR(lo, -2, 0);
+    MS_CHECK_NEAR(hi, 7, 0);
+}
+
+/* A full document: every element kind, a legend, a hostile label. */
+static void write_demo(const char *path)
+{
+    ms_svg s;
+    double x[50], y[50];
+    for (int i = 0; i < 50; i++) {
+        x[i] = i;
+        y[i] = sin(0.2 * i);
+    }
+    y[20] = NAN;   /* breaks the line */
+    if (!ms_svg_open(&s, path, 800, 600, "demo <1> & \"2\""))
+        return;
+    ms_svg_panel(&s, 70, 40, 680, 200, 0, 49, -1.5, 1.5, "top", "time (s)", "value (-)");
+    ms_svg_band(&s, 10, 30, -0.5, 0.5, "#88cc88", 0.4, "band");
+    ms_svg_line(&s, x, 1, y, 1, 50, "#1f77b4", 1.5, NULL, "sin <a&b>");
+    ms_svg_line(&s, x, 1, y, 1, 50, "#ff7f0e", 1.0, "4 3", "dashed");
+    ms_svg_markers(&s, x, 10, y, 10, 5, "#d62728", 'x', 8, "every 10th");
+    ms_svg_legend(&s, 0);
+    ms_svg_panel(&s, 70, 330, 680, 200, -5, 5, -5, 5, "bottom", "x (m)", "y (m)");
+    ms_svg_circle(&s, 0, 0, 3, "#2ca02c", "6 3", "circle r = 3 m");
+    ms_svg_markers(&s, x, 1, y, 1, 3, "#9467bd", 'o', 6, "points");
+    ms_svg_text(&s, 0, 0, "middle", "centre");
+    ms_svg_legend(&s, 1);
+    ms_svg_close(&s);
+}
+
+static void test_document(void)
+{
+    char path[128], tmp[140];
+    snprintf(path, sizeof path, "%s/demo.svg", dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    write_demo(path);
+    MS_CHECK(file_exists(path));
+    MS_CHECK(!file_exists(tmp));   /* renamed, not left behind */
+    char *b = slurp(path);
+    MS_CHECK(b != NULL);
+    if (!b)
+        return;
+    MS_CHECK(strncmp(b, "<?xml", 5) == 0);
+    MS_CHECK(strstr(b, "</svg>\n") != NULL);
+    MS_CHECK(strstr(b, "sin &lt;a&amp;b&gt;") != NULL);
+    MS_CHECK(strstr(b, "demo &lt;1&gt; &amp; &quot;2&quot;") != NULL);
+    MS_CHECK(strstr(b, "<a&b>") == NULL);
+    MS_CHECK(strstr(b, "time (s)") != NULL);
+    MS_CHECK(strstr(b, "<ellipse") != NULL);
+    /* the NaN splits each of the two lines into two polylines */
+    int n_poly = 0;
+    for (const char *q = b; (q = strstr(q, "<polyline")) != NULL; q++)
+        n_poly++;
+    MS_CHECK_EQ_INT(n_poly, 4);
+    free(b);
+}
+
+static void test_open_failure(void)
+{
+    ms_svg s;
+    MS_CHECK(!ms_svg_open(&s, "/nonexistent-dir-ms/x.svg", 100, 100, "x"));
+    /* every later call is a harmless no-op */
+    ms_svg_panel(&s, 0, 0, 10, 10, 0, 1, 0, 1, "t", "x", "y");
+    MS_CHECK(!ms_svg_close(&s));
+}
+
+static void test_xml_well_formed(void)
+{
+    if (!tool_exists("xmllint")) {
+        ms_test_skip("xmllint not installed (apt-get install libxml2-utils)");
+        return;
+    }
+    char path[128], cmd[300];
+    snprintf(path, sizeof path, "%s/demo.svg", dir);
+    write_demo(path);
+    snprintf(cmd, sizeof cmd, "xmllint --noout '%s'", path);
+    MS_CHECK_MSG(system(cmd) == 0, "xmllint rejects %s", path);
+}
+
+static void test_renders(void)
+{
+    if (!tool_exists("rsvg-convert")) {
+        ms_test_skip("rsvg-convert not installed (apt-get install librsvg2-bin)");
+        return;
+    }
+    char path[128], png[140], cmd[400];
+    snprintf(path, sizeof path, "%s/demo.svg", dir);
+    snprintf(png, sizeof png, "%s/demo.png", dir);
+    write_demo(path);
+    snprintf(cmd, sizeof cmd, "rsvg-convert -o '%s' '%s' 2>&1", png, path);
+    MS_CHECK_MSG(system(cmd) == 0, "rsvg-convert failed on %s", path);
+    struct stat st;
+    MS_CHECK(stat(png, &st) == 0 && st.st_size > 1000);
+}
+
+int main(void)
+{
+    snprintf(dir, sizeof dir, "/tmp/ms_svg_test.XXXXXX");
+    if (!mkdtemp(dir)) {
+        printf("FAIL test_svg: cannot create a temp directory\n");
+        return 1;
+    }
+    MS_RUN(test_mapping);
+    MS_RUN(test_nice_range);
+    MS_RUN(test_document);
+    MS_RUN(test_open_failure);
+    MS_RUN(test_xml_well_formed);
+    MS_RUN(test_renders);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0)
+        printf("note: could not remove %s\n", dir);
+    return ms_test_finish();
+}
