@@ -55,8 +55,15 @@ typedef enum {
     MS_CFG_E_BEYOND_MECH,       /* a maximum angle beyond its wheel's mechanical limit */
     MS_CFG_E_SLEW_LIMIT,        /* slew_limit_radps <= 0 */
     MS_CFG_E_UNSTEERED_ANGLE,   /* an unsteered axle with a non-zero maximum */
-    MS_CFG_E_NO_STEERED_AXLE    /* no axle steers */
+    MS_CFG_E_NO_STEERED_AXLE,   /* no axle steers */
+    MS_CFG_E_MAX_TOO_SMALL,     /* a steered axle's maximum below MS_CFG_MIN_MAX_MDEG in magnitude */
+    MS_CFG_E_NULL               /* cfg == NULL */
 } ms_cfg_error;
+
+/* Smallest magnitude of a steered axle's maximum angle: 0.1 deg, the thesis's
+ * gene grid.  Below it the Ackermann line of eq. 5.5 is meaningless (and a
+ * steered axle that cannot steer should be declared unsteered). */
+#define MS_CFG_MIN_MAX_MDEG 100
 
 typedef struct {
     ms_cfg_error code;
@@ -65,7 +72,12 @@ typedef struct {
     const char *field;          /* name of the bad field, e.g. "axle[1].max_outer_rad" (static string) */
 } ms_cfg_result;
 
-/* Check every rule above; returns MS_CFG_OK or the first violated rule in *res. */
+/* Check every rule above; returns MS_CFG_OK or the first violated rule (also in
+ * *res when res != NULL).  Order: n_axles, then per axle front to rear: x_mm
+ * order, track_mm, then (steered axles) each wheel's mech/slew limits, sign,
+ * too-small maxima, outer > inner, maxima beyond the mechanical limit; then
+ * (unsteered axles) non-zero maxima; finally "no steered axle".  Wheel limits
+ * of unsteered axles are not checked (they are never commanded). */
 ms_cfg_error ms_config_validate(const ms_steer_cfg *cfg, ms_cfg_result *res);
 
 /* Human-readable, static name of an error code. */
@@ -77,5 +89,9 @@ extern const ms_steer_cfg ms_cfg_original;
 /* Set the 2*n_axles maximum angles from thesis-convention millidegrees, in the
  * order L1..Ln, R1..Rn (METHOD.md gene order), converting to ISO signs. */
 void ms_config_from_thesis_mdeg(ms_steer_cfg *cfg, const int32_t *thesis_mdeg);
+
+/* The inverse: the 2*n_axles maxima as thesis-convention millidegrees (rounded),
+ * order L1..Ln, R1..Rn. */
+void ms_config_to_thesis_mdeg(const ms_steer_cfg *cfg, int32_t *thesis_mdeg);
 
 #endif

@@ -76,6 +76,17 @@ typedef struct {
     bool fading_down;                          /* hysteresis branch */
     bool started;
     uint32_t last_status;
+    /* Added by ms_steer.c (private): the Ackermann constants in the
+     * singularity-free form of eq. 5.4 (docs/steering.md): with i, o the
+     * magnitudes of an axle's maxima, sprod = sin(i) sin(o), sdiff = sin(i - o),
+     * delta_o = atan2(sin(d) sprod, cos(d) sprod + sin(d) sdiff).
+     * ack_k_q29 / ack_w_over_l_q16 hold w/l = sdiff / sprod (eq. 5.5) for
+     * information only (saturated where it exceeds the format). */
+    ms_q29_t ack_sprod_q29[MS_MAX_AXLES];
+    ms_q29_t ack_sdiff_q29[MS_MAX_AXLES];
+    ms_q29_t slew_step_q29[MS_MAX_AXLES][MS_WHEELS_PER_AXLE];  /* max |change| per step */
+    uint8_t ref_axle;                          /* "axle 1": the first steered axle */
+    bool has_low_speed_axle;                   /* some steered axle is low_speed_only */
 } ms_steer;
 
 typedef enum {
@@ -84,7 +95,15 @@ typedef enum {
     MS_STEER_E_PARAMS              /* step_us == 0, fade thresholds out of order, ... */
 } ms_steer_init_result;
 
-/* Validate cfg and params and put the core in its reset state (all wheels 0). */
+/* Check params alone (not the cfg-dependent slew resolution); on error *field
+ * (if non-NULL) names the bad field.  Rules: step_us in 1..1e6; both timeouts
+ * in step_us..2^31-1; speed_max_mps > 0; 0 <= aws_hysteresis_mps <=
+ * aws_fade_start_mps < aws_fade_end_mps. */
+ms_steer_init_result ms_steer_params_validate(const ms_steer_params *par, const char **field);
+
+/* Validate cfg and params and put the core in its reset state (all wheels 0).
+ * Also E_PARAMS ("step_us") when a wheel's slew limit times step_us is below
+ * one Q2.29 LSB per step (the wheel could never move). */
 ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const ms_steer_params *par);
 
 /* Return to the reset state (all wheels 0) keeping configuration and params. */
