@@ -40,15 +40,14 @@ int64_t ms_rshift_round64(int64_t v, unsigned s)
 {
     if (s == 0u)
         return v;
-    /* Work on the magnitude so ties round away from zero symmetrically.  |v|
-     * of INT64_MIN does not exist; the callers never pass it (documented
-     * ranges), but keep it defined: clamp to INT64_MIN + 1. */
+    /* Work on the magnitude so ties round away from zero symmetrically;
+     * floor(m / 2^s) + bit (s-1) of m is round-half-up without the overflow
+     * of m + 2^(s-1).  |INT64_MIN| does not exist: treat it as INT64_MIN + 1. */
     if (v == INT64_MIN)
         v = INT64_MIN + 1;
-    int64_t half = (int64_t)1 << (s - 1u);
-    if (v >= 0)
-        return (v + half) >> s;
-    return -((-v + half) >> s);
+    int64_t m = v < 0 ? -v : v;
+    int64_t r = (m >> s) + ((m >> (s - 1u)) & 1);
+    return v < 0 ? -r : r;
 }
 
 ms_q29_t ms_q29_mul_sat(ms_q29_t a, ms_q29_t b, bool *sat)

@@ -58,7 +58,7 @@ typedef int32_t ms_q16_t;
     ? -((-(int64_t)(x) * 65536 + 500) / 1000) \
     :  (( (int64_t)(x) * 65536 + 500) / 1000)))
 /* MS_Q16_KMH_MILLI: thousandths of km/h -> m/s in Q15.16, rounded; x >= 0. */
-#define MS_Q16_KMH_MILLI(x) ((ms_q16_t)(((int64_t)(x) * 65536 + 1800000) / 3600000))
+#define MS_Q16_KMH_MILLI(x) ((ms_q16_t)(((int64_t)(x) * 65536 + 1800) / 3600))
 
 /* Status of the operations that return one (division, tan). */
 typedef enum {
@@ -107,7 +107,8 @@ ms_fx_status ms_q29_div(ms_q29_t num, ms_q29_t den, ms_q29_t *quot);
 ms_fx_status ms_q16_div(ms_q16_t num, ms_q16_t den, ms_q16_t *quot);
 
 /* Arithmetic shift right of a signed 64-bit value by s (0..62) with rounding to
- * nearest, ties away from zero: round(v / 2^s). */
+ * nearest, ties away from zero: round(v / 2^s); exact for every v except
+ * INT64_MIN, which is treated as INT64_MIN + 1. */
 int64_t ms_rshift_round64(int64_t v, unsigned s);
 
 /* ---- conversions ------------------------------------------------------ */
