@@ -1,0 +1,18 @@
+# CAN protocol (core/ms_proto, ms_e2e, ms_node), its tools and tests (docs/can.md).
+CORE_SRCS += core/ms_e2e.c core/ms_proto.c core/ms_node.c
+
+# The DBC generator (host tool) and its library part shared with the tests.
+PROGRAMS += $(BUILD)/ms_dbcgen
+$(BUILD)/ms_dbcgen: $(call obj,tools/ms_dbcgen.c tools/ms_dbc.c) $(LIBCORE)
+	$(LINK)
+
+CAN_TESTS := $(BUILD)/tests/can/test_e2e $(BUILD)/tests/can/test_proto $(BUILD)/tests/can/test_dbc
+TESTS += $(CAN_TESTS)
+TESTS_M32 += $(BUILD)/tests/can/test_e2e $(BUILD)/tests/can/test_proto
+
+$(BUILD)/tests/can/test_e2e: $(call obj,tests/can/test_e2e.c) $(LIBCORE)
+	$(LINK)
+$(BUILD)/tests/can/test_proto: $(call obj,tests/can/test_proto.c) $(LIBCORE)
+	$(LINK)
+$(BUILD)/tests/can/test_dbc: $(call obj,tests/can/test_dbc.c tools/ms_dbc.c) $(LIBCORE)
+	$(LINK)

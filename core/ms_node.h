@@ -1,0 +1,125 @@
+/* ms_node.h - the steering node's logic, shared by build/steerd and the ECU image.
+ *
+ * HAL-agnostic (libcanard style): the caller owns the state, passes received
+ * frames in with ms_node_rx() and the time as an argument, and sends the
+ * frames ms_node_step() produces.  Per received frame: identify it, run the
+ * E2E check (length, CRC, alive counter), decode with range checks, and keep
+ * the payload only when everything passed.  Per step: build an ms_steer_input
+ * (a stale or never-received demand is presented to the core as older than its
+ * timeout, so the core's supervision drives the safe state), run exactly one
+ * ms_steer_step(), and produce one wheel-command frame per configured axle,
+ * one status frame and, when due, the heartbeat.
+ *
+ * Integer only, no I/O, no allocation: compiles with -mgeneral-regs-only -ffreestanding.
+ */
+#ifndef MS_NODE_H
+#define MS_NODE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ms_can_frame.h"
+#include "ms_e2e.h"
+#include "ms_proto.h"
+#include "ms_steer.h"
+
+#define MS_NODE_MAX_TX (MS_MAX_AXLES + 2)  /* wheel frames + status + heartbeat */
+
+typedef struct {
+    uint8_t max_delta;              /* E2E: largest accepted alive-counter step, 1..15 */
+    uint32_t heartbeat_period_us;   /* > 0 */
+} ms_node_cfg;
+
+/* max_delta 2 (one lost frame tolerated), heartbeat every 100 ms. */
+extern const ms_node_cfg ms_node_cfg_default;
+
+/* Node counters; all wrap at 2^32. */
+typedef struct {
+    uint32_t rx_frames;             /* frames given to ms_node_rx */
+    uint32_t rx_ignored;            /* not a message this node receives (or ext/RTR/error) */
+    uint32_t demand_used;           /* demand frames that passed every check */
+    uint32_t speed_used;
+    uint32_t demand_invalid;        /* passed E2E but failed decoding (range) */
+    uint32_t speed_invalid;
+    uint32_t demand_stale_events;   /* fresh -> stale transitions seen at a step */
+    uint32_t speed_stale_events;
+    uint32_t steps;
+    uint32_t safe_steps;            /* steps whose output had MS_ST_SAFE */
+    uint32_t tx_frames;             /* frames produced by ms_node_step */
+    uint32_t encode_errors;         /* a command outside the protocol's range (not sent) */
+    uint32_t tx_failures;           /* reported by the caller */
+    uint32_t overruns;              /* reported by the caller */
+    uint32_t bus_errors;            /* reported by the caller */
+} ms_node_counters;
+
+/* Caller-owned state.  Read the public parts through the accessors below. */
+typedef struct {
+    ms_steer core;
+    ms_node_cfg cfg;
+    ms_e2e_rx demand_rx;
+    ms_e2e_rx speed_rx;
+    ms_msg_demand demand;           /* last used demand */
+    ms_msg_speed speed;             /* last used speed */
+    bool have_demand, have_speed;
+    bool demand_stale, speed_stale; /* at the last step */
+    uint32_t demand_time_us, speed_time_us;
+    uint8_t demand_counter;         /* alive counter of the last used demand */
+    uint8_t tx_counter[MS_MSG_COUNT];
+    bool hb_sent;
+    uint8_t hb_counter;
+    uint32_t last_hb_us;
+    uint16_t faults_latched;        /* MS_FLT_* events since the last status frame */
+    ms_node_state state;
+    ms_steer_output out;            /* output of the last step */
+    ms_node_counters cnt;
+} ms_node;
+
+typedef enum {
+    MS_NODE_OK = 0,
+    MS_NODE_E_CONFIG,               /* ms_steer_init rejected the vehicle configuration */
+    MS_NODE_E_PARAMS,               /* ms_steer_init rejected the params */
+    MS_NODE_E_NODE_CFG              /* max_delta or heartbeat period out of range */
+} ms_node_init_result;
+
+/* What ms_node_rx did with a frame. */
+typedef enum {
+    MS_NODE_RX_IGNORED = 0,         /* not for this node */
+    MS_NODE_RX_DEMAND,              /* a demand-ID frame (used or not): triggers a step in rx mode */
+    MS_NODE_RX_SPEED                /* a speed-ID frame (used or not) */
+} ms_node_rx_kind;
+
+typedef struct {
+    ms_node_rx_kind kind;
+    ms_e2e_result e2e;              /* valid for DEMAND / SPEED */
+    ms_proto_status proto;          /* decode result when E2E accepted, else MS_PROTO_OK */
+    bool used;                      /* the payload replaced the previous value */
+} ms_node_rx_result;
+
+/* Initialise: core reset, receivers unsynchronised, timeouts from par. */
+ms_node_init_result ms_node_init(ms_node *n, const ms_steer_cfg *cfg, const ms_steer_params *par,
+                                 const ms_node_cfg *ncfg);
+
+/* Process one received frame; now_us is its receive time. */
+ms_node_rx_result ms_node_rx(ms_node *n, const ms_can_frame *f, uint32_t now_us);
+
+/* Run one core step at now_us and write the frames to send into out[]; returns
+ * their number (<= MS_NODE_MAX_TX): wheel frames of axles 0..n_axles-1, the
+ * status frame, then the heartbeat when due. */
+size_t ms_node_step(ms_node *n, uint32_t now_us, ms_can_frame out[MS_NODE_MAX_TX]);
+
+/* Report events of the caller's loop; they appear in the next status frame. */
+void ms_node_note_overrun(ms_node *n);
+void ms_node_note_tx_failure(ms_node *n);
+void ms_node_note_bus_error(ms_node *n);
+
+/* Output of the last step (all zero before the first). */
+static inline const ms_steer_output *ms_node_output(const ms_node *n) { return &n->out; }
+
+/* Counters. */
+static inline const ms_node_counters *ms_node_counts(const ms_node *n) { return &n->cnt; }
+
+/* The last used demand (seq tells which step of the sender it was). */
+static inline const ms_msg_demand *ms_node_demand(const ms_node *n) { return &n->demand; }
+
+#endif
