@@ -1,2 +1,2 @@
 # core/: the vehicle models (nonlinear, bicycle, PAC2002 tire, reference 8x8).
-# Sources are added here as they land (a missing file would break every build).
+CORE_SRCS += core/ms_tire.c core/ms_vehicle.c core/ms_vehicle_ref.c core/ms_bicycle.c core/ms_model.c

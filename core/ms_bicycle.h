@@ -27,6 +27,7 @@ typedef struct {
     uint8_t n_axles;
     ms_real dt, m, iz;
     ms_real c_axle[MS_MAX_AXLES];          /* N/rad, both tires */
+    ms_real fz_static[MS_MAX_WHEELS];
     ms_real t, x, y, psi, u, v, r, ay_prev;
 } ms_bicycle;
 

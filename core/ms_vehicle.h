@@ -134,6 +134,7 @@ typedef struct {
     ms_real t, x, y, psi, u, v, r, phi, phid, speed_int;
     ms_real omega[MS_MAX_WHEELS];
     ms_real alpha_rel[MS_MAX_WHEELS];
+    ms_real delta_last[MS_MAX_WHEELS], cd[MS_MAX_WHEELS], sd[MS_MAX_WHEELS];  /* cos/sin cache */
     ms_real ay_prev, ax_prev;              /* accelerations of the previous step (load transfer) */
 } ms_vehicle;
 
