@@ -1,0 +1,673 @@
+/* steerplant - the vehicle end of a HIL bench: the vehicle model on a CAN bus.
+ *
+ * It plays a maneuver (the steady turn or the lane change of METHOD.md) with
+ * the same maneuver code as steersim, but its steering provider sends the
+ * driver demand and the vehicle speed as CAN frames and takes the wheel angles
+ * from the wheel-command frames a steering node (build/steerd) sends back.
+ *
+ * Modes:
+ *   lockstep  every provider call sends speed + demand and waits for that
+ *             step's answer (steerd --trigger rx runs one core step per demand
+ *             frame and ends each step's burst with its status frame), so the
+ *             closed loop over CAN is deterministic and runs as fast as the bus
+ *             and the two processes allow.
+ *   realtime  provider calls are paced by the wall clock (CLOCK_MONOTONIC);
+ *             steerd runs on its own fixed period and the plant applies the
+ *             latest wheel commands received.
+ *   local     no bus: the in-process core with every value passed through the
+ *             bus encoding (demand, speed and wheel-angle quantisation), i.e.
+ *             what an ideal bus would give; lockstep must equal it exactly.
+ *
+ * Fault injection on the demand frames (speed frames too with --fault-speed):
+ * a share of frames dropped, sent with a corrupted CRC, sent with a repeated
+ * alive counter or with the counter skipped ahead; from a given time, every
+ * frame delayed by a fixed time; silence (nothing sent) for a time.  After a
+ * faulted frame the next one is always clean, so each injected fault maps to
+ * exactly one E2E event at the receiver (see docs/hil.md for the expected counts).
+ */
+#define _DEFAULT_SOURCE 1 /* struct ifreq (net/if.h), clock_nanosleep flags */
+#include <errno.h>
+#include <linux/can.h>
+#include <linux/can/raw.h>
+#include <math.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ms_dlc.h"
+#include "ms_e2e.h"
+#include "ms_proto.h"
+#include "ms_steer.h"
+#include "ms_steer_provider.h"
+#include "ms_turn.h"
+#include "ms_vehicle.h"
+#include "steerplant_report.h"
+
+typedef enum { MODE_LOCKSTEP, MODE_REALTIME, MODE_LOCAL } plant_mode;
+
+/* Fault injection settings. */
+typedef struct {
+    double drop_share, corrupt_share, repeat_share, skip_share;  /* each in [0, 1], sum <= 1 */
+    unsigned skip_by;             /* counter jump of a skip fault, 2..15 */
+    double delay_at_s, delay_ms;  /* from delay_at_s on, every frame sent delay_ms late */
+    double silence_at_s, silence_ms;
+    bool speed_too;               /* also fault the speed frames */
+    uint64_t seed;
+} plant_faults;
+
+/* What was injected (printed as inj_* lines). */
+typedef struct {
+    uint32_t sent, dropped, corrupted, repeated, skipped, delayed, silent;
+} inj_counts;
+
+#define PEND_MAX 512
+
+typedef struct {
+    ms_can_frame f;
+    uint64_t due_us;              /* wall time (relative to the start) to send at */
+} pending_frame;
+
+typedef struct {
+    plant_mode mode;
+    int sock;
+    uint8_t n_axles;
+    uint32_t period_us;           /* provider period (the maneuver's steer_period_us) */
+    uint32_t wait_ms;             /* lockstep: per-step answer timeout */
+    plant_faults flt;
+    uint64_t rng;
+    /* transmit side */
+    uint16_t seq;
+    uint8_t ctr[2];               /* next alive counter: [0] demand, [1] speed */
+    uint8_t last_ctr[2];
+    bool last_faulted[2];
+    bool have_last[2];
+    inj_counts inj[2];
+    pending_frame pend[PEND_MAX];
+    unsigned n_pend;
+    uint64_t t0_us;               /* realtime: monotonic time of maneuver t = 0 */
+    /* receive side */
+    ms_steer_output out;          /* the commands applied (held) */
+    uint32_t wheel_frames, status_frames, answers, missed_answers, bad_frames, answer_mismatch;
+    uint32_t safe_entries, safe_exits, status_last_state, fault_bits_seen;
+    bool status_seen;
+    uint32_t provider_calls;
+    /* local mode */
+    ms_steer core;
+    int err_rc;
+    char err[200];
+} plant;
+
+static uint64_t mono_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+}
+
+static void sleep_until_us(uint64_t t_us)
+{
+    struct timespec ts = { .tv_sec = (time_t)(t_us / 1000000u), .tv_nsec = (long)(t_us % 1000000u) * 1000L };
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
+}
+
+/* splitmix64: a fixed, documented generator so a seed gives the same faults anywhere. */
+static double rng_uniform(plant *p)
+{
+    uint64_t z = (p->rng += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static int open_can(const char *ifname, char *err, size_t errlen)
+{
+    int s = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (s < 0) {
+        snprintf(err, errlen, "socket(PF_CAN): %s (does this kernel have CAN? see docs/hil.md)", strerror(errno));
+        return -1;
+    }
+    struct ifreq ifr;
+    memset(&ifr, 0, sizeof ifr);
+    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", ifname);
+    if (ioctl(s, SIOCGIFINDEX, &ifr) < 0) {
+        snprintf(err, errlen, "interface '%s': %s", ifname, strerror(errno));
+        close(s);
+        return -1;
+    }
+    /* Only what steerd sends: wheel commands, status, heartbeat. */
+    struct can_filter flt[MS_MAX_AXLES + 2];
+    unsigned n = 0;
+    for (unsigned a = 0; a < MS_MAX_AXLES; a++)
+        flt[n++] = (struct can_filter){ .can_id = MS_ID_WHEEL_BASE + a, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
+    flt[n++] = (struct can_filter){ .can_id = MS_ID_STATUS, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
+    flt[n++] = (struct can_filter){ .can_id = MS_ID_HEARTBEAT, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
+    (void)setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, flt, (socklen_t)(n * sizeof flt[0]));
+    struct sockaddr_can addr;
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = ifr.ifr_ifindex;
+    if (bind(s, (struct sockaddr *)&addr, sizeof addr) < 0) {
+        snprintf(err, errlen, "bind to '%s': %s", ifname, strerror(errno));
+        close(s);
+        return -1;
+    }
+    return s;
+}
+
+static int send_frame(plant *p, const ms_can_frame *f)
+{
+    struct can_frame cf;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = f->id;
+    cf.can_dlc = f->len;
+    memcpy(cf.data, f->data, f->len);
+    /* vcan never blocks for long; a full queue (ENOBUFS) is retried briefly. */
+    for (int tries = 0; tries < 100; tries++) {
+        if (write(p->sock, &cf, sizeof cf) == (ssize_t)sizeof cf) return 0;
+        if (errno != ENOBUFS && errno != EAGAIN && errno != EINTR) break;
+        usleep(100);
+    }
+    snprintf(p->err, sizeof p->err, "CAN write of id 0x%03x: %s", (unsigned)f->id, strerror(errno));
+    return -1;
+}
+
+/* Queue a frame (realtime, delayed) or send it now. */
+static int emit(plant *p, const ms_can_frame *f, uint64_t due_us)
+{
+    if (p->mode == MODE_REALTIME && due_us > 0) {
+        if (p->n_pend >= PEND_MAX) {
+            snprintf(p->err, sizeof p->err, "delay queue full (%u frames): use a shorter --delay-ms", PEND_MAX);
+            return -1;
+        }
+        p->pend[p->n_pend++] = (pending_frame){ .f = *f, .due_us = due_us };
+        return 0;
+    }
+    return send_frame(p, f);
+}
+
+static int flush_due(plant *p, uint64_t now_rel_us)
+{
+    unsigned k = 0;
+    for (unsigned i = 0; i < p->n_pend; i++) {
+        if (p->pend[i].due_us <= now_rel_us) {
+            if (send_frame(p, &p->pend[i].f) != 0) return -1;
+        } else {
+            p->pend[k++] = p->pend[i];
+        }
+    }
+    p->n_pend = k;
+    return 0;
+}
+
+/* Apply the fault plan to one protected frame of stream s (0 demand, 1 speed)
+ * about to be sent at maneuver time t_s; returns false when it is dropped. */
+static bool fault_frame(plant *p, int s, ms_can_frame *f, uint16_t data_id, double t_s, bool *silent)
+{
+    const plant_faults *fl = &p->flt;
+    inj_counts *ic = &p->inj[s];
+    *silent = false;
+    if (fl->silence_ms > 0 && t_s >= fl->silence_at_s && t_s < fl->silence_at_s + fl->silence_ms / 1000.0) {
+        ic->silent++;
+        *silent = true;
+        return false;
+    }
+    uint8_t c = p->ctr[s];
+    bool may_fault = (s == 0 || fl->speed_too) && !p->last_faulted[s] && p->have_last[s];
+    double u = rng_uniform(p);  /* drawn for every frame: the plan does not depend on the mode */
+    enum { F_NONE, F_DROP, F_CRC, F_REPEAT, F_SKIP } kind = F_NONE;
+    if (may_fault) {
+        double acc = fl->drop_share;
+        if (u < acc) kind = F_DROP;
+        else if (u < (acc += fl->corrupt_share)) kind = F_CRC;
+        else if (u < (acc += fl->repeat_share)) kind = F_REPEAT;
+        else if (u < (acc += fl->skip_share)) kind = F_SKIP;
+    }
+    p->last_faulted[s] = kind != F_NONE;
+    switch (kind) {
+    case F_DROP:
+        /* The counter value is consumed: the receiver sees a gap of one. */
+        ic->dropped++;
+        p->ctr[s] = (uint8_t)((c + 1u) % MS_E2E_COUNTER_MOD);
+        return false;
+    case F_CRC:
+        ms_e2e_protect(data_id, f->data, f->len, c);
+        f->data[0] ^= 0x5Au;
+        ic->corrupted++;
+        p->ctr[s] = (uint8_t)((c + 1u) % MS_E2E_COUNTER_MOD);
+        break;
+    case F_REPEAT:
+        /* The previous frame's counter again; the next frame continues from c. */
+        ms_e2e_protect(data_id, f->data, f->len, p->last_ctr[s]);
+        ic->repeated++;
+        break;
+    case F_SKIP:
+        c = (uint8_t)((c + fl->skip_by - 1u) % MS_E2E_COUNTER_MOD);
+        ms_e2e_protect(data_id, f->data, f->len, c);
+        ic->skipped++;
+        p->last_ctr[s] = c;
+        p->ctr[s] = (uint8_t)((c + 1u) % MS_E2E_COUNTER_MOD);
+        break;
+    default:
+        ms_e2e_protect(data_id, f->data, f->len, c);
+        p->last_ctr[s] = c;
+        p->ctr[s] = (uint8_t)((c + 1u) % MS_E2E_COUNTER_MOD);
+        break;
+    }
+    p->have_last[s] = true;
+    return true;
+}
+
+/* Take one frame from steerd into the plant's view; *step_done on a status frame. */
+static void take_frame(plant *p, const struct can_frame *cf, bool *step_done, uint8_t *got_mask,
+                       ms_steer_output *next, uint16_t *status_seq, uint8_t *wheel_ctr_ok_mask, uint8_t want_ctr)
+{
+    ms_can_frame f;
+    memset(&f, 0, sizeof f);
+    f.id = cf->can_id & CAN_SFF_MASK;
+    f.len = cf->can_dlc > 8 ? 8 : cf->can_dlc;
+    memcpy(f.data, cf->data, f.len);
+    if (f.id >= MS_ID_WHEEL_BASE && f.id < MS_ID_WHEEL_BASE + MS_MAX_AXLES) {
+        uint8_t axle;
+        ms_msg_wheel w;
+        if (ms_proto_decode_wheel(&f, &axle, &w) != MS_PROTO_OK || axle >= p->n_axles ||
+            ms_e2e_crc(ms_proto_msgs[MS_MSG_WHEEL_1 + axle].data_id, f.data, f.len) != f.data[0]) {
+            p->bad_frames++;
+            return;
+        }
+        p->wheel_frames++;
+        next->angle_rad[axle][MS_LEFT] = w.angle_rad[MS_LEFT];
+        next->angle_rad[axle][MS_RIGHT] = w.angle_rad[MS_RIGHT];
+        *got_mask = (uint8_t)(*got_mask | (1u << axle));
+        if (w.demand_counter == want_ctr) *wheel_ctr_ok_mask = (uint8_t)(*wheel_ctr_ok_mask | (1u << axle));
+    } else if (f.id == MS_ID_STATUS) {
+        ms_msg_status st;
+        if (ms_proto_decode_status(&f, &st) != MS_PROTO_OK) {
+            p->bad_frames++;
+            return;
+        }
+        p->status_frames++;
+        p->fault_bits_seen |= st.faults;
+        bool safe = st.state == MS_NODE_SAFE, was = p->status_seen && p->status_last_state == MS_NODE_SAFE;
+        if (safe && !was) p->safe_entries++;
+        if (!safe && was) p->safe_exits++;
+        p->status_last_state = st.state;
+        p->status_seen = true;
+        next->status = st.core_status;
+        *status_seq = st.demand_seq;
+        *step_done = true;
+    }
+}
+
+/* The CAN steering provider (lockstep and realtime) and the local one. */
+static int plant_provider(void *ctx, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out)
+{
+    plant *p = ctx;
+    double t_s = now_us / 1e6;
+    p->provider_calls++;
+    ms_msg_demand dm = { .kind = in->demand_kind, .mapping = in->mapping, .demand = in->demand, .seq = p->seq };
+    ms_msg_speed sp = { .valid = in->speed_valid, .speed_mps = in->speed_mps, .seq = p->seq };
+    ms_can_frame fd, fs;
+    if (ms_proto_encode_demand(&dm, 0, &fd) != MS_PROTO_OK || ms_proto_encode_speed(&sp, 0, &fs) != MS_PROTO_OK) {
+        snprintf(p->err, sizeof p->err, "demand %ld or speed %ld (raw fixed point) outside the protocol's range",
+                 (long)in->demand, (long)in->speed_mps);
+        return p->err_rc = 3;
+    }
+
+    if (p->mode == MODE_LOCAL) {
+        ms_msg_demand d2;
+        ms_msg_speed s2;
+        ms_can_frame q = fd;
+        ms_e2e_protect(ms_proto_msgs[MS_MSG_DEMAND].data_id, q.data, q.len, 0);
+        if (ms_proto_decode_demand(&q, &d2) != MS_PROTO_OK) return p->err_rc = 3;
+        q = fs;
+        ms_e2e_protect(ms_proto_msgs[MS_MSG_SPEED].data_id, q.data, q.len, 0);
+        if (ms_proto_decode_speed(&q, &s2) != MS_PROTO_OK) return p->err_rc = 3;
+        ms_steer_input li = *in;
+        li.demand = d2.demand;
+        li.demand_kind = d2.kind;
+        li.mapping = d2.mapping;
+        li.speed_valid = s2.valid;
+        li.speed_mps = s2.speed_mps;
+        ms_steer_step(&p->core, &li, now_us, out);
+        for (unsigned a = 0; a < MS_MAX_AXLES; a++)
+            for (unsigned s = 0; s < MS_WHEELS_PER_AXLE; s++)
+                out->angle_rad[a][s] = ms_proto_wheel_angle_on_bus(out->angle_rad[a][s]);
+        p->seq++;
+        return 0;
+    }
+
+    uint64_t due = 0;
+    if (p->mode == MODE_REALTIME) {
+        sleep_until_us(p->t0_us + now_us);
+        if (p->flt.delay_ms > 0 && t_s >= p->flt.delay_at_s)
+            due = now_us + (uint64_t)(p->flt.delay_ms * 1000.0);
+        if (flush_due(p, now_us) != 0) return p->err_rc = 4;
+    }
+    /* Speed first: the demand frame triggers steerd's step in lockstep. */
+    bool silent_s, silent_d;
+    bool send_s = fault_frame(p, 1, &fs, ms_proto_msgs[MS_MSG_SPEED].data_id, t_s, &silent_s);
+    bool send_d = fault_frame(p, 0, &fd, ms_proto_msgs[MS_MSG_DEMAND].data_id, t_s, &silent_d);
+    uint8_t want_ctr = ms_e2e_counter_of(fd.data);
+    if (send_s) {
+        if (emit(p, &fs, due) != 0) return p->err_rc = 4;
+        p->inj[1].sent++;
+        if (due) p->inj[1].delayed++;
+    }
+    if (send_d) {
+        if (emit(p, &fd, due) != 0) return p->err_rc = 4;
+        p->inj[0].sent++;
+        if (due) p->inj[0].delayed++;
+    }
+    uint16_t seq_sent = p->seq++;
+
+    ms_steer_output next = p->out;
+    bool step_done = false;
+    uint8_t got = 0, ctr_ok = 0;
+    uint16_t status_seq = 0;
+    if (p->mode == MODE_LOCKSTEP && send_d) {
+        /* Wait for this step's burst (wheel frames, then the status frame). */
+        uint64_t deadline = mono_us() + (uint64_t)p->wait_ms * 1000u;
+        while (!step_done) {
+            uint64_t now = mono_us();
+            if (now >= deadline) break;
+            struct pollfd pf = { .fd = p->sock, .events = POLLIN, .revents = 0 };
+            int r = poll(&pf, 1, (int)((deadline - now) / 1000u) + 1);
+            if (r < 0 && errno == EINTR) continue;
+            if (r <= 0) continue;
+            struct can_frame cf;
+            if (read(p->sock, &cf, sizeof cf) != (ssize_t)sizeof cf) continue;
+            take_frame(p, &cf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
+        }
+        if (!step_done) {
+            p->missed_answers++;
+            snprintf(p->err, sizeof p->err,
+                     "no answer from the steering node within %u ms at t=%.3f s (step %u): is steerd "
+                     "running with --trigger rx on this interface?", p->wait_ms, t_s, (unsigned)seq_sent);
+            return p->err_rc = 5;
+        }
+        p->answers++;
+        uint8_t all = (uint8_t)((1u << p->n_axles) - 1u);
+        bool clean = !p->last_faulted[0] && !p->last_faulted[1];
+        if (got != all || (clean && (ctr_ok != all || status_seq != seq_sent))) p->answer_mismatch++;
+    } else if (p->mode == MODE_REALTIME) {
+        /* Apply whatever steerd sent since the last call (latest per axle). */
+        for (;;) {
+            struct can_frame cf;
+            ssize_t n = recv(p->sock, &cf, sizeof cf, MSG_DONTWAIT);
+            if (n != (ssize_t)sizeof cf) break;
+            take_frame(p, &cf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
+        }
+    }
+    p->out = next;
+    *out = p->out;
+    return 0;
+}
+
+/* ---- command line ------------------------------------------------------- */
+
+static void usage(FILE *o)
+{
+    fprintf(o,
+        "usage: steerplant turn|dlc|slc [options]\n"
+        "The vehicle model on a CAN bus: plays the maneuver, sends demand + speed frames,\n"
+        "applies the wheel-command frames of the steering node (build/steerd).\n"
+        "  --if IFNAME          CAN interface (default vcan0)\n"
+        "  --mode M             lockstep (default; steerd --trigger rx), realtime, local\n"
+        "  --wait-ms N          lockstep: answer timeout per step, 1..60000 (default 2000)\n"
+        "  --angles L1,..,Rn    maximum angles, thesis-sign millidegrees (as steersim)\n"
+        "  --speed-kmh V        target speed (turn default 10, lane change 80)\n"
+        "  --duration-s T       simulated time (turn 50, lane change 20)\n"
+        "  --window-start-s T   turn: start of the measurement window (default 25)\n"
+        "  --ramp-s T           turn: steering ramp time (default 10)\n"
+        "  --params a1,..,d2    lane change: eq. 5.1 parameters (default: steersim's)\n"
+        "faults (on the demand frames; --fault-speed also on the speed frames):\n"
+        "  --drop-share P       drop a share P of the frames, 0..1\n"
+        "  --corrupt-share P    send a share P with a corrupted CRC\n"
+        "  --repeat-share P     send a share P with the previous alive counter\n"
+        "  --skip-share P       send a share P with the counter skipped ahead by --skip-by\n"
+        "  --skip-by K          counter jump of a skip, 2..15 (default 5: beyond steerd's max_delta)\n"
+        "  --delay-at-s T --delay-ms D     realtime: from T on, send every frame D ms late\n"
+        "  --silence-at-s T --silence-ms D send nothing for D ms from T\n"
+        "  --seed N             fault plan seed (default 1); a faulted frame is always followed\n"
+        "                       by a clean one, so each fault is one event at the receiver\n"
+        "Prints the maneuver report of steersim (key=value) plus plant_* and inj_* lines.\n");
+}
+
+static int bad_value(const char *opt, const char *v, const char *allowed)
+{
+    fprintf(stderr, "steerplant: %s '%s': allowed %s\n", opt, v, allowed);
+    return 2;
+}
+
+static bool parse_double(const char *v, double lo, double hi, double *out)
+{
+    char *e;
+    errno = 0;
+    double x = strtod(v, &e);
+    if (e == v || *e != '\0' || errno != 0 || !isfinite(x) || x < lo || x > hi) return false;
+    *out = x;
+    return true;
+}
+
+static int parse_list(const char *v, double *out, int max)
+{
+    int n = 0;
+    const char *q = v;
+    while (*q) {
+        char *e;
+        if (n >= max) return -1;
+        out[n++] = strtod(q, &e);
+        if (e == q || (*e != ',' && *e != '\0')) return -1;
+        q = *e == ',' ? e + 1 : e;
+    }
+    return n;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) { usage(stderr); return 2; }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { usage(stdout); return 0; }
+    const char *cmd = argv[1];
+    bool is_turn = !strcmp(cmd, "turn"), is_dlc = !strcmp(cmd, "dlc"), is_slc = !strcmp(cmd, "slc");
+    if (!is_turn && !is_dlc && !is_slc)
+        return bad_value("command", cmd, "turn, dlc, slc");
+
+    static plant p;  /* large (delay queue); one per process */
+    memset(&p, 0, sizeof p);
+    p.mode = MODE_LOCKSTEP;
+    p.wait_ms = 2000;
+    p.flt.skip_by = 5;
+    p.flt.seed = 1;
+    p.sock = -1;
+    const char *ifname = "vcan0";
+    double speed_kmh = is_turn ? 10.0 : MS_DLC_SPEED_KMH, duration = -1, wstart = -1, ramp = -1;
+    int32_t angles[2 * MS_MAX_AXLES];
+    int n_angles = 0;
+    double lane[MS_LANE_N_PARAMS];
+    int n_lane = 0;
+
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help")) { usage(stdout); return 0; }
+        if (!strcmp(a, "--fault-speed")) { p.flt.speed_too = true; continue; }
+        if (i + 1 >= argc) { fprintf(stderr, "steerplant: %s needs a value\n", a); return 2; }
+        const char *v = argv[++i];
+        double x;
+        if (!strcmp(a, "--if")) ifname = v;
+        else if (!strcmp(a, "--mode")) {
+            if (!strcmp(v, "lockstep")) p.mode = MODE_LOCKSTEP;
+            else if (!strcmp(v, "realtime")) p.mode = MODE_REALTIME;
+            else if (!strcmp(v, "local")) p.mode = MODE_LOCAL;
+            else return bad_value(a, v, "lockstep, realtime, local");
+        } else if (!strcmp(a, "--wait-ms")) {
+            if (!parse_double(v, 1, 60000, &x)) return bad_value(a, v, "1..60000");
+            p.wait_ms = (uint32_t)x;
+        } else if (!strcmp(a, "--angles")) {
+            double t[2 * MS_MAX_AXLES + 1];
+            n_angles = parse_list(v, t, 2 * MS_MAX_AXLES);
+            if (n_angles < 4) return bad_value(a, v, "2*n_axles comma-separated millidegrees");
+            for (int k = 0; k < n_angles; k++) angles[k] = (int32_t)lround(t[k]);
+        } else if (!strcmp(a, "--params")) {
+            n_lane = parse_list(v, lane, MS_LANE_N_PARAMS);
+            if (n_lane != MS_LANE_N_PARAMS) return bad_value(a, v, "8 comma-separated numbers a1,b1,c1,d1,a2,b2,c2,d2");
+        } else if (!strcmp(a, "--speed-kmh")) {
+            if (!parse_double(v, 2, 150, &speed_kmh)) return bad_value(a, v, "2..150");
+        } else if (!strcmp(a, "--duration-s")) {
+            if (!parse_double(v, 0.1, 3600, &duration)) return bad_value(a, v, "0.1..3600");
+        } else if (!strcmp(a, "--window-start-s")) {
+            if (!parse_double(v, 0, 3600, &wstart)) return bad_value(a, v, "0..3600");
+        } else if (!strcmp(a, "--ramp-s")) {
+            if (!parse_double(v, 0, 3600, &ramp)) return bad_value(a, v, "0..3600");
+        } else if (!strcmp(a, "--drop-share")) {
+            if (!parse_double(v, 0, 1, &p.flt.drop_share)) return bad_value(a, v, "0..1");
+        } else if (!strcmp(a, "--corrupt-share")) {
+            if (!parse_double(v, 0, 1, &p.flt.corrupt_share)) return bad_value(a, v, "0..1");
+        } else if (!strcmp(a, "--repeat-share")) {
+            if (!parse_double(v, 0, 1, &p.flt.repeat_share)) return bad_value(a, v, "0..1");
+        } else if (!strcmp(a, "--skip-share")) {
+            if (!parse_double(v, 0, 1, &p.flt.skip_share)) return bad_value(a, v, "0..1");
+        } else if (!strcmp(a, "--skip-by")) {
+            if (!parse_double(v, 2, 15, &x) || x != floor(x)) return bad_value(a, v, "2..15");
+            p.flt.skip_by = (unsigned)x;
+        } else if (!strcmp(a, "--delay-at-s")) {
+            if (!parse_double(v, 0, 3600, &p.flt.delay_at_s)) return bad_value(a, v, "0..3600");
+        } else if (!strcmp(a, "--delay-ms")) {
+            if (!parse_double(v, 0, 2000, &p.flt.delay_ms)) return bad_value(a, v, "0..2000");
+        } else if (!strcmp(a, "--silence-at-s")) {
+            if (!parse_double(v, 0, 3600, &p.flt.silence_at_s)) return bad_value(a, v, "0..3600");
+        } else if (!strcmp(a, "--silence-ms")) {
+            if (!parse_double(v, 0, 600000, &p.flt.silence_ms)) return bad_value(a, v, "0..600000");
+        } else if (!strcmp(a, "--seed")) {
+            char *e;
+            p.flt.seed = strtoull(v, &e, 10);
+            if (e == v || *e) return bad_value(a, v, "a non-negative integer");
+        } else {
+            fprintf(stderr, "steerplant: unknown option '%s' (see --help)\n", a);
+            return 2;
+        }
+    }
+    double share = p.flt.drop_share + p.flt.corrupt_share + p.flt.repeat_share + p.flt.skip_share;
+    if (share > 1.0) {
+        fprintf(stderr, "steerplant: the fault shares add up to %.3f: allowed at most 1\n", share);
+        return 2;
+    }
+    if (p.flt.delay_ms > 0 && p.mode != MODE_REALTIME) {
+        fprintf(stderr, "steerplant: --delay-ms needs --mode realtime (a delay means nothing in lockstep)\n");
+        return 2;
+    }
+    p.rng = p.flt.seed;
+
+    const ms_vehicle_params *vp = &ms_vehicle_ref8x8;
+    p.n_axles = vp->n_axles;
+    if (n_angles && n_angles != 2 * vp->n_axles) {
+        fprintf(stderr, "steerplant: --angles has %d values: allowed exactly %u (L1..Ln, R1..Rn)\n",
+                n_angles, 2u * vp->n_axles);
+        return 2;
+    }
+
+    /* The steering configuration: only the local mode steers with it; over CAN
+     * steerd has its own (give it the same --angles). */
+    ms_steer_cfg cfg;
+    ms_cfg_result cres;
+    const int32_t *mdeg = n_angles ? angles : (is_turn ? NULL : ms_dlc_default_angles_mdeg);
+    if (plant_steer_cfg(vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
+        fprintf(stderr, "steerplant: --angles: %s (%s)\n", ms_config_error_name(cres.code), cres.field);
+        return 2;
+    }
+
+    if (p.mode == MODE_LOCAL) {
+        ms_steer_params par = ms_steer_params_default;
+        if (ms_steer_init(&p.core, &cfg, &par) != MS_STEER_OK) {
+            fprintf(stderr, "steerplant: the steering core rejected the configuration\n");
+            return 2;
+        }
+    } else {
+        p.sock = open_can(ifname, p.err, sizeof p.err);
+        if (p.sock < 0) {
+            fprintf(stderr, "steerplant: %s\n", p.err);
+            return 1;
+        }
+    }
+    p.t0_us = mono_us() + 20000u;  /* a little head start for the first frame */
+
+    int rc;
+    if (is_turn) {
+        ms_turn_opts o;
+        ms_turn_opts_default(&o);
+        o.speed_mps = speed_kmh / 3.6;
+        if (duration > 0) o.duration_s = duration;
+        if (wstart >= 0) o.window_start_s = wstart;
+        if (ramp >= 0) o.ramp_s = ramp;
+        p.period_us = o.steer_period_us;
+        ms_turn_result res;
+        ms_turn_status st = ms_turn_run(vp, &o, plant_provider, &p, NULL, &res);
+        if (st != MS_TURN_OK && st != MS_TURN_E_PROVIDER) {
+            fprintf(stderr, "steerplant turn: %s (%s)\n", ms_turn_status_name(st), res.field ? res.field : "-");
+            rc = 2;
+        } else {
+            if (st == MS_TURN_OK) plant_print_turn(stdout, &o, &res);
+            rc = st == MS_TURN_OK ? 0 : 1;
+        }
+    } else {
+        ms_dlc_opts o;
+        ms_dlc_opts_default(&o);
+        o.single = is_slc;
+        o.speed_mps = speed_kmh / 3.6;
+        if (duration > 0) o.duration_s = duration;
+        p.period_us = o.steer_period_us;
+        ms_lane_params lp;
+        if (n_lane) ms_lane_params_from_array(&lp, lane);
+        else plant_default_lane(&lp, is_slc);
+        ms_dlc_result res;
+        ms_dlc_status st = ms_dlc_run(vp, &o, &lp, &cfg, plant_provider, &p, NULL, &res);
+        if (st != MS_DLC_OK && st != MS_DLC_E_PROVIDER) {
+            fprintf(stderr, "steerplant %s: %s (%s%s%s)\n", cmd, ms_dlc_status_name(st), res.field ? res.field : "-",
+                    res.rule ? ": " : "", res.rule ? res.rule : "");
+            rc = 2;
+        } else {
+            if (st == MS_DLC_OK) plant_print_dlc(stdout, &o, &res);
+            rc = st == MS_DLC_OK ? 0 : 1;
+        }
+    }
+    if (p.err_rc) fprintf(stderr, "steerplant: %s\n", p.err);
+
+    static const char *const mode_name[] = { "lockstep", "realtime", "local" };
+    printf("plant_mode=%s\n", mode_name[p.mode]);
+    printf("plant_provider_calls=%lu\n", (unsigned long)p.provider_calls);
+    printf("plant_answers=%lu\n", (unsigned long)p.answers);
+    printf("plant_missed_answers=%lu\n", (unsigned long)p.missed_answers);
+    printf("plant_answer_mismatch=%lu\n", (unsigned long)p.answer_mismatch);
+    printf("plant_wheel_frames=%lu\n", (unsigned long)p.wheel_frames);
+    printf("plant_status_frames=%lu\n", (unsigned long)p.status_frames);
+    printf("plant_bad_frames=%lu\n", (unsigned long)p.bad_frames);
+    printf("plant_safe_entries=%lu\n", (unsigned long)p.safe_entries);
+    printf("plant_safe_exits=%lu\n", (unsigned long)p.safe_exits);
+    printf("plant_final_state=%lu\n", (unsigned long)p.status_last_state);
+    printf("plant_fault_bits_seen=0x%03lx\n", (unsigned long)p.fault_bits_seen);
+    static const char *const sname[2] = { "demand", "speed" };
+    for (int s = 0; s < 2; s++) {
+        const inj_counts *c = &p.inj[s];
+        printf("inj_%s_sent=%lu\n", sname[s], (unsigned long)c->sent);
+        printf("inj_%s_dropped=%lu\n", sname[s], (unsigned long)c->dropped);
+        printf("inj_%s_corrupted=%lu\n", sname[s], (unsigned long)c->corrupted);
+        printf("inj_%s_repeated=%lu\n", sname[s], (unsigned long)c->repeated);
+        printf("inj_%s_skipped=%lu\n", sname[s], (unsigned long)c->skipped);
+        printf("inj_%s_delayed=%lu\n", sname[s], (unsigned long)c->delayed);
+        printf("inj_%s_silent=%lu\n", sname[s], (unsigned long)c->silent);
+    }
+    if (p.sock >= 0) {
+        /* Frames still held back by a delay are sent, so the receiver sees them all. */
+        (void)flush_due(&p, UINT64_MAX);
+        close(p.sock);
+    }
+    return rc;
+}
