@@ -79,18 +79,18 @@ static const ms_signal_def heartbeat_sigs[] = {
 
 #define NSIG(a) ((uint8_t)(sizeof(a) / sizeof((a)[0])))
 
-#define WHEEL_MSG(n) { MS_ID_WHEEL_BASE + (n) - 1u, "MS_WheelCmdAxle" #n, 8, 10000, 100000, \
+#define WHEEL_MSG(n) { MS_ID_WHEEL_BASE + (n) - 1u, "MS_WheelCmdAxle" #n, 8, 10000, 50000, \
     (uint16_t)(DID_WHEEL + (n) - 1u), MS_PROTO_NODE_STEER, MS_PROTO_NODE_VEHICLE, \
     "Wheel angle commands of axle " #n " (sent only for configured axles)", wheel_sigs, NSIG(wheel_sigs) }
 
 const ms_msg_def ms_proto_msgs[MS_MSG_COUNT] = {
-    { MS_ID_DEMAND, "MS_DriverDemand", 8, 10000, 100000, DID_DEMAND, MS_PROTO_NODE_VEHICLE,
+    { MS_ID_DEMAND, "MS_DriverDemand", 8, 10000, 50000, DID_DEMAND, MS_PROTO_NODE_VEHICLE,
       MS_PROTO_NODE_STEER, "Driver steering demand; in --trigger rx mode each frame triggers one step",
       demand_sigs, NSIG(demand_sigs) },
-    { MS_ID_SPEED, "MS_VehicleSpeed", 8, 10000, 100000, DID_SPEED, MS_PROTO_NODE_VEHICLE,
+    { MS_ID_SPEED, "MS_VehicleSpeed", 8, 10000, 50000, DID_SPEED, MS_PROTO_NODE_VEHICLE,
       MS_PROTO_NODE_STEER, "Vehicle speed", speed_sigs, NSIG(speed_sigs) },
     WHEEL_MSG(1), WHEEL_MSG(2), WHEEL_MSG(3), WHEEL_MSG(4), WHEEL_MSG(5), WHEEL_MSG(6),
-    { MS_ID_STATUS, "MS_Status", 8, 10000, 100000, DID_STATUS, MS_PROTO_NODE_STEER,
+    { MS_ID_STATUS, "MS_Status", 8, 10000, 50000, DID_STATUS, MS_PROTO_NODE_STEER,
       MS_PROTO_NODE_VEHICLE, "Steering node status, one per step", status_sigs, NSIG(status_sigs) },
     { MS_ID_HEARTBEAT, "MS_Heartbeat", 2, 100000, 300000, 0, MS_PROTO_NODE_STEER,
       MS_PROTO_NODE_VEHICLE, "Liveness of the steering node (not E2E protected: it feeds no control)",
