@@ -1,0 +1,432 @@
+/* ms_bxcan.c - bxCAN driver (see ms_bxcan.h).
+ *
+ * Every register access goes through rd()/wr().  On the target they are plain
+ * volatile accesses; the host test builds this same file with
+ * -DMS_BXCAN_MODEL_IO so they call a register model that reacts to writes the
+ * way the silicon does (INRQ -> INAK, TXRQ -> mailbox pending, RFOM -> FIFO
+ * release, write-1-to-clear flags, write protection outside init mode).
+ */
+#include "ms_bxcan.h"
+
+#include <stddef.h>
+
+_Static_assert(offsetof(ms_bxcan_regs, BTR) == 0x01C, "BTR offset");
+_Static_assert(offsetof(ms_bxcan_regs, tx) == 0x180, "TX mailbox offset");
+_Static_assert(offsetof(ms_bxcan_regs, rx) == 0x1B0, "RX mailbox offset");
+_Static_assert(offsetof(ms_bxcan_regs, FMR) == 0x200, "FMR offset");
+_Static_assert(offsetof(ms_bxcan_regs, FS1R) == 0x20C, "FS1R offset");
+_Static_assert(offsetof(ms_bxcan_regs, FFA1R) == 0x214, "FFA1R offset");
+_Static_assert(offsetof(ms_bxcan_regs, FA1R) == 0x21C, "FA1R offset");
+_Static_assert(offsetof(ms_bxcan_regs, filter) == 0x240, "filter bank offset");
+_Static_assert(sizeof(ms_bxcan_regs) == 0x320, "register block size");
+
+#if defined(MS_BXCAN_MODEL_IO)
+uint32_t ms_bxcan_model_read(const volatile uint32_t *reg);
+void ms_bxcan_model_write(volatile uint32_t *reg, uint32_t value);
+static inline uint32_t rd(const volatile uint32_t *reg) { return ms_bxcan_model_read(reg); }
+static inline void wr(volatile uint32_t *reg, uint32_t v) { ms_bxcan_model_write(reg, v); }
+#else
+static inline uint32_t rd(const volatile uint32_t *reg) { return *reg; }
+static inline void wr(volatile uint32_t *reg, uint32_t v) { *reg = v; }
+#endif
+
+#define DEFAULT_INIT_WAIT_LOOPS 100000u
+#define STD_ID_MAX 0x7FFu
+#define EXT_ID_MAX 0x1FFFFFFFu
+
+/* Keep the ring indices' stores ordered with the data stores around them
+ * (single core: a compiler barrier suffices, the core does not reorder). */
+static inline void compiler_barrier(void) { __asm__ volatile("" ::: "memory"); }
+
+/* ---------------------------------------------------------------- timing */
+
+ms_hal_status ms_bxcan_timing_compute(uint32_t pclk_hz, uint32_t bitrate,
+                                      uint16_t sample_point_permille, ms_bxcan_timing *out)
+{
+    if (out == NULL || bitrate == 0u || pclk_hz == 0u || pclk_hz % bitrate != 0u ||
+        sample_point_permille == 0u || sample_point_permille >= 1000u)
+        return MS_HAL_EINVAL;
+    const uint32_t tq_total = pclk_hz / bitrate;   /* brp * tq_per_bit */
+    bool found = false;
+    uint32_t best_err = UINT32_MAX;
+    ms_bxcan_timing best = { 0, 0, 0, 0, 0 };
+    /* More tq per bit first: finer sample-point placement, larger SJW range. */
+    for (uint32_t ntq = 25u; ntq >= 8u; --ntq) {
+        if (tq_total % ntq != 0u)
+            continue;
+        const uint32_t brp = tq_total / ntq;
+        if (brp < 1u || brp > 1024u)
+            continue;
+        /* ts2 >= 2: one tq information-processing time after the sample point. */
+        for (uint32_t ts2 = 2u; ts2 <= 8u; ++ts2) {
+            const uint32_t ts1 = ntq - 1u - ts2;
+            if (ts1 < 1u || ts1 > 16u)
+                continue;
+            const uint32_t sp = ((1u + ts1) * 1000u + ntq / 2u) / ntq;
+            const uint32_t err = sp > sample_point_permille ? sp - sample_point_permille
+                                                            : sample_point_permille - sp;
+            if (err < best_err) {
+                best_err = err;
+                best.brp = (uint16_t)brp;
+                best.ts1 = (uint8_t)ts1;
+                best.ts2 = (uint8_t)ts2;
+                best.sjw = 1u;
+                best.sample_point_permille = (uint16_t)sp;
+                found = true;
+            }
+        }
+    }
+    if (!found)
+        return MS_HAL_EINVAL;
+    *out = best;
+    return MS_HAL_OK;
+}
+
+uint32_t ms_bxcan_btr_value(const ms_bxcan_timing *t)
+{
+    /* Every field holds value - 1 (RM0090 32.9.2, CAN_BTR). */
+    return ((uint32_t)(t->sjw - 1u) & 0x3u) << 24 |
+           ((uint32_t)(t->ts2 - 1u) & 0x7u) << 20 |
+           ((uint32_t)(t->ts1 - 1u) & 0xFu) << 16 |
+           ((uint32_t)(t->brp - 1u) & 0x3FFu);
+}
+
+/* ---------------------------------------------------------------- helpers */
+
+static bool wait_msr(ms_bxcan *dev, uint32_t mask, uint32_t want)
+{
+    const uint32_t loops = dev->cfg.init_wait_loops ? dev->cfg.init_wait_loops
+                                                    : DEFAULT_INIT_WAIT_LOOPS;
+    for (uint32_t i = 0; i < loops; ++i) {
+        if ((rd(&dev->regs->MSR) & mask) == want)
+            return true;
+    }
+    return false;
+}
+
+static uint64_t now_or_zero(const ms_bxcan *dev)
+{
+    uint64_t t = 0;
+    if (dev->cfg.now_us == NULL || dev->cfg.now_us(dev->cfg.clock_ctx, &t) != MS_HAL_OK)
+        return 0;
+    return t;
+}
+
+static uint32_t bank_mask(const ms_bxcan *dev)
+{
+    uint32_t m = 0;
+    for (uint32_t b = 0; b < dev->cfg.n_filter_banks; ++b)
+        m |= 1u << (dev->cfg.first_filter_bank + b);
+    return m;
+}
+
+/* One 16-bit list-mode filter: STID[10:0] in bits 15:5, RTR = 0, IDE = 0. */
+static uint32_t filter16(uint32_t id) { return (id & STD_ID_MAX) << 5; }
+
+static void filters_write(ms_bxcan *dev, const uint32_t *ids, size_t n)
+{
+    ms_bxcan_regs *r = dev->regs;
+    const uint32_t own = bank_mask(dev);
+    wr(&r->FMR, rd(&r->FMR) | MS_BXCAN_FMR_FINIT);
+    wr(&r->FA1R, rd(&r->FA1R) & ~own);
+    uint32_t active = 0;
+    if (n == 0u) {
+        /* Accept all: one bank, 32-bit mask mode, mask 0. */
+        const uint32_t b = dev->cfg.first_filter_bank;
+        wr(&r->FM1R, rd(&r->FM1R) & ~(1u << b));
+        wr(&r->FS1R, rd(&r->FS1R) | (1u << b));
+        wr(&r->FFA1R, rd(&r->FFA1R) & ~(1u << b));
+        wr(&r->filter[b].FR1, 0u);
+        wr(&r->filter[b].FR2, 0u);
+        active = 1u << b;
+    } else {
+        const size_t n_banks = (n + 3u) / 4u;
+        for (size_t k = 0; k < n_banks; ++k) {
+            const uint32_t b = dev->cfg.first_filter_bank + (uint32_t)k;
+            uint32_t f[4];
+            for (size_t j = 0; j < 4u; ++j) {
+                const size_t i = 4u * k + j;
+                /* Pad a partly used bank with its last ID: an unused slot
+                 * must not match anything the list does not contain. */
+                f[j] = filter16(ids[i < n ? i : n - 1u]);
+            }
+            wr(&r->FM1R, rd(&r->FM1R) | (1u << b));
+            wr(&r->FS1R, rd(&r->FS1R) & ~(1u << b));
+            wr(&r->FFA1R, rd(&r->FFA1R) & ~(1u << b));
+            wr(&r->filter[b].FR1, f[0] | f[1] << 16);
+            wr(&r->filter[b].FR2, f[2] | f[3] << 16);
+            active |= 1u << b;
+        }
+    }
+    wr(&r->FA1R, (rd(&r->FA1R) & ~own) | active);
+    wr(&r->FMR, rd(&r->FMR) & ~MS_BXCAN_FMR_FINIT);
+}
+
+/* ---------------------------------------------------------------- API */
+
+ms_hal_status ms_bxcan_init(ms_bxcan *dev, ms_bxcan_regs *regs, const ms_bxcan_config *cfg,
+                            ms_can_frame *rx_ring, uint16_t rx_cap)
+{
+    if (dev == NULL || regs == NULL || cfg == NULL || rx_ring == NULL || rx_cap < 2u ||
+        cfg->now_us == NULL || cfg->n_filter_banks == 0u ||
+        (uint32_t)cfg->first_filter_bank + cfg->n_filter_banks > MS_BXCAN_N_FILTER_BANKS)
+        return MS_HAL_EINVAL;
+    ms_bxcan_timing t;
+    if (ms_bxcan_timing_compute(cfg->pclk_hz, cfg->bitrate, cfg->sample_point_permille, &t) !=
+        MS_HAL_OK)
+        return MS_HAL_EINVAL;
+
+    *dev = (ms_bxcan){ 0 };
+    dev->regs = regs;
+    dev->cfg = *cfg;
+    dev->timing = t;
+    dev->rx_ring = rx_ring;
+    dev->rx_cap = rx_cap;
+
+    /* Leave sleep, request init mode, wait for the acknowledgement. */
+    wr(&regs->MCR, (rd(&regs->MCR) & ~MS_BXCAN_MCR_SLEEP) | MS_BXCAN_MCR_INRQ);
+    if (!wait_msr(dev, MS_BXCAN_MSR_INAK | MS_BXCAN_MSR_SLAK, MS_BXCAN_MSR_INAK))
+        return MS_HAL_EIO;
+
+    /* TXFP: request order; ABOM: automatic bus-off recovery; NART = 0:
+     * automatic retransmission; RFLM = 0: on overrun the newest frame wins
+     * (fresher control data); DBF: freeze CAN while a debugger halts the core. */
+    wr(&regs->MCR, MS_BXCAN_MCR_INRQ | MS_BXCAN_MCR_TXFP | MS_BXCAN_MCR_ABOM | MS_BXCAN_MCR_DBF);
+    uint32_t btr = ms_bxcan_btr_value(&t);
+    if (cfg->loopback)
+        btr |= MS_BXCAN_BTR_LBKM;
+    if (cfg->silent)
+        btr |= MS_BXCAN_BTR_SILM;
+    wr(&regs->BTR, btr);
+    wr(&regs->IER, cfg->enable_irqs
+                       ? (MS_BXCAN_IER_TMEIE | MS_BXCAN_IER_FMPIE0 | MS_BXCAN_IER_FOVIE0 |
+                          MS_BXCAN_IER_EWGIE | MS_BXCAN_IER_EPVIE | MS_BXCAN_IER_BOFIE |
+                          MS_BXCAN_IER_LECIE | MS_BXCAN_IER_ERRIE)
+                       : 0u);
+    filters_write(dev, NULL, 0);
+    /* Arm last-error-code detection: software writes 7, hardware overwrites. */
+    wr(&regs->ESR, MS_BXCAN_ESR_LEC);
+
+    /* Normal mode: the controller joins once it sees 11 recessive bits. */
+    wr(&regs->MCR, rd(&regs->MCR) & ~MS_BXCAN_MCR_INRQ);
+    if (!wait_msr(dev, MS_BXCAN_MSR_INAK, 0u))
+        return MS_HAL_EIO;
+    return MS_HAL_OK;
+}
+
+ms_hal_status ms_bxcan_send(ms_bxcan *dev, const ms_can_frame *f)
+{
+    if (dev == NULL || f == NULL || f->len > MS_CAN_MAX_DLC || (f->flags & MS_CAN_FLAG_ERROR) ||
+        f->id > ((f->flags & MS_CAN_FLAG_EXTENDED) ? EXT_ID_MAX : STD_ID_MAX))
+        return MS_HAL_EINVAL;
+    ms_bxcan_regs *r = dev->regs;
+    if (rd(&r->ESR) & MS_BXCAN_ESR_BOFF) {
+        dev->err.tx_dropped++;
+        return MS_HAL_EBUSOFF;
+    }
+    const uint32_t tsr = rd(&r->TSR);
+    uint32_t m = 0;
+    while (m < 3u && !(tsr & MS_BXCAN_TSR_TME(m)))
+        ++m;
+    if (m == 3u) {
+        dev->err.tx_dropped++;
+        return MS_HAL_EBUSY;
+    }
+    ms_bxcan_tx_mailbox *mb = &r->tx[m];
+    uint32_t tir = (f->flags & MS_CAN_FLAG_EXTENDED) ? (f->id << 3) | MS_BXCAN_IR_IDE
+                                                     : f->id << 21;
+    if (f->flags & MS_CAN_FLAG_RTR)
+        tir |= MS_BXCAN_IR_RTR;
+    const uint8_t *d = f->data;
+    wr(&mb->TIR, tir);   /* TXRQ still 0: the mailbox stays ours while it is filled */
+    wr(&mb->TDTR, f->len);
+    wr(&mb->TDLR, (uint32_t)d[0] | (uint32_t)d[1] << 8 | (uint32_t)d[2] << 16 | (uint32_t)d[3] << 24);
+    wr(&mb->TDHR, (uint32_t)d[4] | (uint32_t)d[5] << 8 | (uint32_t)d[6] << 16 | (uint32_t)d[7] << 24);
+    dev->tx_queued_us[m] = now_or_zero(dev);
+    wr(&mb->TIR, tir | MS_BXCAN_TIR_TXRQ);
+    dev->err.tx_frames++;
+    return MS_HAL_OK;
+}
+
+ms_hal_status ms_bxcan_recv(ms_bxcan *dev, ms_can_frame *f)
+{
+    if (dev == NULL || f == NULL)
+        return MS_HAL_EINVAL;
+    const uint16_t tail = dev->rx_tail;
+    if (tail == dev->rx_head)
+        return MS_HAL_EMPTY;
+    compiler_barrier();
+    *f = dev->rx_ring[tail];
+    compiler_barrier();
+    dev->rx_tail = (uint16_t)((tail + 1u) % dev->rx_cap);
+    dev->err.rx_frames++;
+    return MS_HAL_OK;
+}
+
+ms_hal_status ms_bxcan_set_filters(ms_bxcan *dev, const uint32_t *ids, size_t n)
+{
+    if (dev == NULL || (n > 0u && ids == NULL) || n > 4u * (size_t)dev->cfg.n_filter_banks)
+        return MS_HAL_EINVAL;
+    for (size_t i = 0; i < n; ++i) {
+        if (ids[i] > STD_ID_MAX)
+            return MS_HAL_EINVAL;
+    }
+    filters_write(dev, ids, n);
+    return MS_HAL_OK;
+}
+
+static void refresh_counters(ms_bxcan *dev, uint32_t esr)
+{
+    dev->err.tec = (uint8_t)(esr >> 16);
+    dev->err.rec = (uint8_t)(esr >> 24);
+}
+
+ms_hal_status ms_bxcan_get_errors(ms_bxcan *dev, ms_hal_errors *out)
+{
+    if (dev == NULL || out == NULL)
+        return MS_HAL_EINVAL;
+    refresh_counters(dev, rd(&dev->regs->ESR));
+    *out = dev->err;
+    return MS_HAL_OK;
+}
+
+void ms_bxcan_isr_rx0(ms_bxcan *dev)
+{
+    ms_bxcan_regs *r = dev->regs;
+    const uint64_t t = now_or_zero(dev);
+    /* Bounded: the FIFO holds at most three frames; a fourth may land while
+     * we drain, so allow one more round of the three. */
+    for (unsigned i = 0; i < 6u; ++i) {
+        const uint32_t rf = rd(&r->RF0R);
+        if (rf & MS_BXCAN_RFR_FOVR) {
+            dev->stats.hw_rx_overrun++;
+            dev->err.rx_overflow++;
+            wr(&r->RF0R, MS_BXCAN_RFR_FOVR);   /* write 1 to clear */
+        }
+        if ((rf & MS_BXCAN_RFR_FMP) == 0u)
+            break;
+        const ms_bxcan_rx_mailbox *mb = &r->rx[0];
+        const uint32_t rir = rd(&mb->RIR);
+        const uint32_t rdtr = rd(&mb->RDTR);
+        const uint32_t lo = rd(&mb->RDLR), hi = rd(&mb->RDHR);
+        wr(&r->RF0R, MS_BXCAN_RFR_RFOM);       /* release the output mailbox */
+        const uint16_t head = dev->rx_head;
+        const uint16_t next = (uint16_t)((head + 1u) % dev->rx_cap);
+        if (next == dev->rx_tail) {
+            dev->err.rx_overflow++;             /* ring full: drop the newest */
+            continue;
+        }
+        ms_can_frame *f = &dev->rx_ring[head];
+        const bool ext = (rir & MS_BXCAN_IR_IDE) != 0u;
+        f->id = ext ? rir >> 3 : rir >> 21;
+        f->flags = (uint8_t)((ext ? MS_CAN_FLAG_EXTENDED : 0u) |
+                             ((rir & MS_BXCAN_IR_RTR) ? MS_CAN_FLAG_RTR : 0u));
+        const uint32_t dlc = rdtr & 0xFu;
+        f->len = (uint8_t)(dlc > MS_CAN_MAX_DLC ? MS_CAN_MAX_DLC : dlc);  /* DLC 9..15 mean 8 */
+        for (unsigned b = 0; b < 4u; ++b) {
+            f->data[b] = (uint8_t)(lo >> (8u * b));
+            f->data[4u + b] = (uint8_t)(hi >> (8u * b));
+        }
+        f->timestamp_us = t;
+        compiler_barrier();
+        dev->rx_head = next;
+    }
+}
+
+void ms_bxcan_isr_tx(ms_bxcan *dev)
+{
+    ms_bxcan_regs *r = dev->regs;
+    const uint32_t tsr = rd(&r->TSR);
+    uint32_t ack = 0;
+    for (uint32_t m = 0; m < 3u; ++m) {
+        if (!(tsr & MS_BXCAN_TSR_RQCP(m)))
+            continue;
+        if (tsr & MS_BXCAN_TSR_TXOK(m))
+            dev->stats.tx_completed++;
+        if (tsr & MS_BXCAN_TSR_ALST(m))
+            dev->stats.tx_lost_arbitration++;
+        if (tsr & MS_BXCAN_TSR_TERR(m))
+            dev->stats.tx_error++;
+        ack |= MS_BXCAN_TSR_RQCP(m);
+    }
+    if (ack)
+        wr(&r->TSR, ack);   /* RQCPx is write-1-to-clear and clears TXOK/ALST/TERR with it */
+}
+
+void ms_bxcan_isr_sce(ms_bxcan *dev)
+{
+    ms_bxcan_regs *r = dev->regs;
+    const uint32_t esr = rd(&r->ESR);
+    const uint32_t flags = esr & (MS_BXCAN_ESR_EWGF | MS_BXCAN_ESR_EPVF | MS_BXCAN_ESR_BOFF);
+    const uint32_t rising = flags & ~dev->esr_flags;
+    if (rising & MS_BXCAN_ESR_EWGF)
+        dev->err.error_warning++;
+    if (rising & MS_BXCAN_ESR_EPVF)
+        dev->err.error_passive++;
+    if (rising & MS_BXCAN_ESR_BOFF)
+        dev->err.bus_off++;
+    dev->esr_flags = flags;
+    const uint32_t lec = (esr & MS_BXCAN_ESR_LEC) >> MS_BXCAN_ESR_LEC_SHIFT;
+    if (lec != 0u && lec != 7u) {
+        dev->err.error_frames++;
+        wr(&r->ESR, MS_BXCAN_ESR_LEC);   /* re-arm: only LEC is writable */
+    }
+    refresh_counters(dev, esr);
+    wr(&r->MSR, MS_BXCAN_MSR_ERRI);       /* write 1 to clear the SCE interrupt */
+}
+
+void ms_bxcan_poll(ms_bxcan *dev)
+{
+    ms_bxcan_isr_rx0(dev);
+    ms_bxcan_isr_tx(dev);
+    ms_bxcan_isr_sce(dev);
+    if (dev->cfg.tx_timeout_us == 0u)
+        return;
+    const uint64_t now = now_or_zero(dev);
+    ms_bxcan_regs *r = dev->regs;
+    const uint32_t tsr = rd(&r->TSR);
+    uint32_t abort = 0;
+    for (uint32_t m = 0; m < 3u; ++m) {
+        if ((tsr & MS_BXCAN_TSR_TME(m)) || (tsr & MS_BXCAN_TSR_ABRQ(m)))
+            continue;   /* empty, or already being aborted */
+        if (now - dev->tx_queued_us[m] > dev->cfg.tx_timeout_us) {
+            abort |= MS_BXCAN_TSR_ABRQ(m);
+            dev->err.tx_timeout++;
+        }
+    }
+    if (abort)
+        wr(&r->TSR, abort);
+}
+
+/* ---------------------------------------------------------------- HAL ops */
+
+static ms_hal_status op_now(void *ctx, uint64_t *out)
+{
+    const ms_bxcan *dev = ctx;
+    if (out == NULL)
+        return MS_HAL_EINVAL;
+    return dev->cfg.now_us(dev->cfg.clock_ctx, out);
+}
+static ms_hal_status op_send(void *ctx, const ms_can_frame *f) { return ms_bxcan_send(ctx, f); }
+static ms_hal_status op_recv(void *ctx, ms_can_frame *f) { return ms_bxcan_recv(ctx, f); }
+static ms_hal_status op_filters(void *ctx, const uint32_t *ids, size_t n)
+{
+    return ms_bxcan_set_filters(ctx, ids, n);
+}
+static ms_hal_status op_errors(void *ctx, ms_hal_errors *out) { return ms_bxcan_get_errors(ctx, out); }
+static ms_hal_status op_sleep(void *ctx, uint64_t t_us)
+{
+    const ms_bxcan *dev = ctx;
+    if (dev->cfg.sleep_until_us == NULL)
+        return MS_HAL_ENOTSUP;
+    return dev->cfg.sleep_until_us(dev->cfg.clock_ctx, t_us);
+}
+
+const ms_hal_ops ms_bxcan_hal_ops = {
+    .now_us = op_now,
+    .can_send = op_send,
+    .can_recv = op_recv,
+    .can_set_filters = op_filters,
+    .can_get_errors = op_errors,
+    .sleep_until_us = op_sleep,
+};

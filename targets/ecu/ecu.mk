@@ -1,0 +1,96 @@
+# targets/ecu/ecu.mk - Cortex-M images of the steering node (docs/ecu.md).
+#
+# `make ecu` cross-builds with arm-none-eabi-gcc into build/ecu/ (fixed path,
+# independent of BUILD/VARIANT):
+#   ecu_m3.elf        production image, Cortex-M3 (no FPU), mps2-an385 memory map
+#   ecu_m4f.elf       production image, Cortex-M4F (hard-float ABI), mps2-an386 map
+#   ecu_stm32f407.elf the M4F production objects linked for the real STM32F407 map
+#   golden_m3.elf     golden-vector harness (semihosting), run under QEMU mps2-an385
+#   golden_m4f.elf    the same for mps2-an386 (FPU enabled in Reset_Handler)
+# then checks every image (tests/ecu/check_image.sh: no soft-float helper, no
+# malloc family, no stdio; production images: no semihosting; M4F: no FP
+# instruction) and prints flash/RAM use.  Linking uses -nostdlib + libgcc: no newlib.
+
+ECU_CC      ?= arm-none-eabi-gcc
+ECU_BUILD   := build/ecu
+ECU_CFLAGS  := -std=c11 $(WARN) -O2 -g -ffreestanding -fno-common -ffunction-sections \
+               -fdata-sections -fno-tree-loop-distribute-patterns -MMD -MP \
+               -Icore -Ihal -Itargets/ecu -Itests/golden
+ECU_FLAGS_m3  := -mcpu=cortex-m3 -mthumb -mfloat-abi=soft
+ECU_FLAGS_m4f := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+# Our objects must not touch the FPU (no lazy FP stacking in ISRs, integer-only
+# steering path): -mgeneral-regs-only makes any FP use a compile error while the
+# objects keep the hard-float ABI, so they link with an integrator's FPU code.
+ECU_CC_ONLY_m4f := -mgeneral-regs-only
+ECU_LDFLAGS := -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Ltargets/ecu
+
+# The steering path: the integer core, the frame codec + E2E, the node logic.
+ECU_CORE_SRCS := core/ms_fixed.c core/ms_config.c core/ms_steer.c \
+                 core/ms_e2e.c core/ms_proto.c core/ms_node.c
+ECU_RT_SRCS   := targets/ecu/ecu_startup.c targets/ecu/ecu_libc.c targets/ecu/ecu_tick.c
+ECU_PROD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_board.c targets/ecu/ecu_main.c \
+                 hal/bxcan/ms_bxcan.c $(ECU_CORE_SRCS)
+ECU_GOLD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_semihost.c targets/ecu/ecu_golden_main.c \
+                 tests/golden/golden_steer.c tests/golden/golden_codec.c $(ECU_CORE_SRCS)
+
+ecu_obj = $(patsubst %.c,$(ECU_BUILD)/$(1)/obj/%.o,$(2))
+
+define ECU_CPU_RULES
+$(ECU_BUILD)/$(1)/obj/%.o: %.c
+	@mkdir -p $$(@D)
+	$$(ECU_CC) $$(ECU_FLAGS_$(1)) $$(ECU_CC_ONLY_$(1)) $$(ECU_CFLAGS) -c -o $$@ $$<
+endef
+$(eval $(call ECU_CPU_RULES,m3))
+$(eval $(call ECU_CPU_RULES,m4f))
+
+# $(1) cpu, $(2) linker script; objects and archives from the prerequisites.
+ECU_LINK = @mkdir -p $(@D) && $(ECU_CC) $(ECU_FLAGS_$(1)) $(ECU_LDFLAGS) -T $(2) \
+           -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) -lgcc
+
+ECU_LDS_DEPS := targets/ecu/ecu_sections.ld
+$(ECU_BUILD)/ecu_m3.elf: $(call ecu_obj,m3,$(ECU_PROD_SRCS)) targets/ecu/mem_mps2_an385.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m3,mem_mps2_an385.ld)
+$(ECU_BUILD)/ecu_m4f.elf: $(call ecu_obj,m4f,$(ECU_PROD_SRCS)) targets/ecu/mem_mps2_an386.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m4f,mem_mps2_an386.ld)
+$(ECU_BUILD)/ecu_stm32f407.elf: $(call ecu_obj,m4f,$(ECU_PROD_SRCS)) targets/ecu/mem_stm32f407.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m4f,mem_stm32f407.ld)
+$(ECU_BUILD)/golden_m3.elf: $(call ecu_obj,m3,$(ECU_GOLD_SRCS)) targets/ecu/mem_mps2_an385.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m3,mem_mps2_an385.ld)
+$(ECU_BUILD)/golden_m4f.elf: $(call ecu_obj,m4f,$(ECU_GOLD_SRCS)) targets/ecu/mem_mps2_an386.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m4f,mem_mps2_an386.ld)
+
+ECU_PROD_IMAGES := $(ECU_BUILD)/ecu_m3.elf $(ECU_BUILD)/ecu_m4f.elf $(ECU_BUILD)/ecu_stm32f407.elf
+ECU_GOLD_IMAGES := $(ECU_BUILD)/golden_m3.elf $(ECU_BUILD)/golden_m4f.elf
+
+.PHONY: ecu-check-tools ecu-images ecu-golden
+ecu-check-tools:
+	@command -v $(ECU_CC) >/dev/null 2>&1 || { echo "make ecu: $(ECU_CC) not found;" \
+	  "install Debian's gcc-arm-none-eabi (apt-get install gcc-arm-none-eabi)" >&2; exit 1; }
+ecu-images: ecu-check-tools
+	@$(MAKE) --no-print-directory $(ECU_PROD_IMAGES) $(ECU_GOLD_IMAGES)
+ecu-golden: ecu-check-tools
+	@$(MAKE) --no-print-directory $(ECU_GOLD_IMAGES)
+
+# `ecu` is declared phony by the top-level Makefile.
+ecu: ecu-images
+	@for i in $(ECU_PROD_IMAGES); do sh tests/ecu/check_image.sh production $$i || exit 1; done
+	@for i in $(ECU_GOLD_IMAGES); do sh tests/ecu/check_image.sh test $$i || exit 1; done
+	@arm-none-eabi-size $(ECU_PROD_IMAGES) $(ECU_GOLD_IMAGES)
+	@for i in $(ECU_PROD_IMAGES) $(ECU_GOLD_IMAGES); do sh tests/ecu/image_size.sh $$i; done
+
+-include $(shell find $(ECU_BUILD) -name '*.d' 2>/dev/null)
+
+# Host test of the bxCAN driver against the register model: the same driver
+# source, with register accesses routed to the model (-DMS_BXCAN_MODEL_IO).
+TESTS += $(BUILD)/tests/ecu/test_bxcan
+TESTS_M32 += $(BUILD)/tests/ecu/test_bxcan
+$(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o: hal/bxcan/ms_bxcan.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) -DMS_BXCAN_MODEL_IO -c -o $@ $<
+$(BUILD)/tests/ecu/test_bxcan: $(call obj,tests/ecu/test_bxcan.c tests/ecu/bxcan_model.c) \
+                               $(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o
+	$(LINK)
+
+# Cross-build, image checks and QEMU golden-vector runs (SKIPPED without the tools).
+TEST_SCRIPTS += tests/ecu/ecu_qemu_test.sh
+BENCHES += tests/ecu/ecu_bench.sh

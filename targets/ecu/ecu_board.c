@@ -1,0 +1,77 @@
+/* ecu_board.c - STM32F4 board HAL: RCC/GPIO set-up for CAN1 on PB8 (RX) / PB9 (TX),
+ * the bxCAN driver, its interrupt handlers, and the SysTick clock. */
+#include "ecu_board.h"
+
+#include "ecu_cm.h"
+#include "ecu_startup.h"
+#include "ecu_tick.h"
+
+/* RM0090: RCC at 0x40023800, GPIOB at 0x40020400. */
+#define RCC_AHB1ENR  ECU_REG32(0x40023830u)
+#define RCC_APB1ENR  ECU_REG32(0x40023840u)
+#define RCC_AHB1ENR_GPIOBEN (1u << 1)
+#define RCC_APB1ENR_CAN1EN  (1u << 25)
+#define GPIOB_MODER  ECU_REG32(0x40020400u)
+#define GPIOB_AFRH   ECU_REG32(0x40020424u)
+#define GPIO_AF9_CAN1 9u
+
+static ms_bxcan can1;
+static ms_can_frame can1_rx_ring[ECU_CAN_RX_RING];
+
+static ms_hal_status board_now_us(void *ctx, uint64_t *out_us)
+{
+    (void)ctx;
+    *out_us = ecu_tick_now_us();
+    return MS_HAL_OK;
+}
+
+static ms_hal_status board_sleep_until_us(void *ctx, uint64_t t_us)
+{
+    (void)ctx;
+    /* Sleep between interrupts; every SysTick wakes us to re-check. */
+    while (ecu_tick_now_us() < t_us)
+        ecu_wfi();
+    return MS_HAL_OK;
+}
+
+ms_hal_status ecu_board_init(ms_hal *hal, uint32_t tx_timeout_us)
+{
+    RCC_AHB1ENR |= RCC_AHB1ENR_GPIOBEN;
+    RCC_APB1ENR |= RCC_APB1ENR_CAN1EN;
+    (void)RCC_APB1ENR;   /* read back: the clock is on before the first access */
+    /* PB8, PB9: alternate function 9 (CAN1). */
+    GPIOB_MODER = (GPIOB_MODER & ~(0xFu << 16)) | (0xAu << 16);
+    GPIOB_AFRH = (GPIOB_AFRH & ~0xFFu) | (GPIO_AF9_CAN1 << 0) | (GPIO_AF9_CAN1 << 4);
+
+    const ms_bxcan_config cfg = {
+        .pclk_hz = ECU_APB1_HZ,
+        .bitrate = ECU_CAN_BITRATE,
+        .sample_point_permille = ECU_CAN_SAMPLE_POINT_PERMILLE,
+        .first_filter_bank = 0u,
+        .n_filter_banks = 14u,    /* banks 14..27 stay with CAN2 (FMR.CAN2SB reset value) */
+        .tx_timeout_us = tx_timeout_us,
+        .init_wait_loops = 0u,
+        .enable_irqs = true,
+        .loopback = false,
+        .silent = false,
+        .now_us = board_now_us,
+        .clock_ctx = 0,
+        .sleep_until_us = board_sleep_until_us,
+    };
+    const ms_hal_status st = ms_bxcan_init(&can1, (ms_bxcan_regs *)(uintptr_t)ECU_CAN1_BASE, &cfg,
+                                           can1_rx_ring, ECU_CAN_RX_RING);
+    hal->ops = &ms_bxcan_hal_ops;
+    hal->ctx = &can1;
+    if (st == MS_HAL_OK) {
+        ecu_irq_enable(ECU_IRQ_CAN1_TX);
+        ecu_irq_enable(ECU_IRQ_CAN1_RX0);
+        ecu_irq_enable(ECU_IRQ_CAN1_SCE);
+    }
+    return st;
+}
+
+ms_bxcan *ecu_board_can(void) { return &can1; }
+
+void CAN1_TX_IRQHandler(void) { ms_bxcan_isr_tx(&can1); }
+void CAN1_RX0_IRQHandler(void) { ms_bxcan_isr_rx0(&can1); }
+void CAN1_SCE_IRQHandler(void) { ms_bxcan_isr_sce(&can1); }

@@ -1,0 +1,480 @@
+/* test_bxcan.c - the bxCAN driver against the register model (tests/ecu/bxcan_model.c).
+ *
+ * Checks what the driver writes (mode bits, bit timing, mailbox and filter
+ * encoding, the order the silicon demands: no write the hardware would ignore)
+ * and how it reacts when the model raises RX, TX-complete, error-warning,
+ * error-passive, bus-off and bus errors.
+ */
+#include <stdint.h>
+#include <string.h>
+
+#include "bxcan_model.h"
+#include "bxcan/ms_bxcan.h"
+#include "ms_hal.h"
+#include "ms_test.h"
+
+static uint64_t clock_us;
+static ms_hal_status test_now(void *ctx, uint64_t *out)
+{
+    (void)ctx;
+    *out = clock_us;
+    return MS_HAL_OK;
+}
+
+static ms_bxcan dev;
+static ms_can_frame ring[8];
+
+static ms_bxcan_config base_cfg(void)
+{
+    ms_bxcan_config c;
+    memset(&c, 0, sizeof c);
+    c.pclk_hz = 42000000u;
+    c.bitrate = 500000u;
+    c.sample_point_permille = 875u;
+    c.first_filter_bank = 0u;
+    c.n_filter_banks = 14u;
+    c.tx_timeout_us = 0u;
+    c.init_wait_loops = 1000u;
+    c.enable_irqs = true;
+    c.now_us = test_now;
+    return c;
+}
+
+static int start(const ms_bxcan_config *c)
+{
+    bxcan_model_reset();
+    clock_us = 1000u;
+    return ms_bxcan_init(&dev, &g_bxcan_model.regs, c, ring, (uint16_t)(sizeof ring / sizeof ring[0]));
+}
+
+static ms_can_frame mkframe(uint32_t id, uint8_t flags, uint8_t len, uint8_t seed)
+{
+    ms_can_frame f;
+    memset(&f, 0, sizeof f);
+    f.id = id;
+    f.flags = flags;
+    f.len = len;
+    for (unsigned i = 0; i < len; ++i)
+        f.data[i] = (uint8_t)(seed + 17u * i);
+    return f;
+}
+
+/* Service whatever interrupt lines the model raises, as the NVIC would. */
+static void service_irqs(void)
+{
+    for (int guard = 0; guard < 8; ++guard) {
+        bool any = false;
+        if (bxcan_model_irq_rx0()) { ms_bxcan_isr_rx0(&dev); any = true; }
+        if (bxcan_model_irq_tx()) { ms_bxcan_isr_tx(&dev); any = true; }
+        if (bxcan_model_irq_sce()) { ms_bxcan_isr_sce(&dev); any = true; }
+        if (!any)
+            return;
+    }
+}
+
+/* Reference search, written independently: every (brp, ts1, ts2) with the exact bitrate. */
+static unsigned best_sp_error(uint32_t pclk, uint32_t rate, unsigned target)
+{
+    unsigned best = 10000u;
+    for (uint32_t brp = 1; brp <= 1024u; ++brp)
+        for (uint32_t ts1 = 1; ts1 <= 16u; ++ts1)
+            for (uint32_t ts2 = 2; ts2 <= 8u; ++ts2) {
+                const uint32_t n = 1u + ts1 + ts2;
+                if (n < 8u || (uint64_t)brp * n * rate != pclk)
+                    continue;
+                const unsigned sp = (unsigned)(((1u + ts1) * 1000u + n / 2u) / n);
+                const unsigned e = sp > target ? sp - target : target - sp;
+                if (e < best)
+                    best = e;
+            }
+    return best;
+}
+
+static void test_timing_500k_at_42mhz(void)
+{
+    ms_bxcan_timing t;
+    MS_CHECK_EQ_INT(ms_bxcan_timing_compute(42000000u, 500000u, 875u, &t), MS_HAL_OK);
+    MS_CHECK_EQ_INT(t.brp, 6);
+    MS_CHECK_EQ_INT(t.ts1, 11);
+    MS_CHECK_EQ_INT(t.ts2, 2);
+    MS_CHECK_EQ_INT(t.sjw, 1);
+    /* 87.5 % is not reachable from 42 MHz (84 tq-prescaler products): 12/14. */
+    MS_CHECK_EQ_INT(t.sample_point_permille, 857);
+    /* BTR: SJW-1 = 0, TS2-1 = 1 at bit 20, TS1-1 = 10 at bit 16, BRP-1 = 5. */
+    MS_CHECK_EQ_INT(ms_bxcan_btr_value(&t), 0x001A0005);
+}
+
+static void test_timing_properties(void)
+{
+    const uint32_t clocks[] = { 8000000u, 16000000u, 24000000u, 36000000u, 42000000u,
+                                45000000u, 48000000u, 50000000u, 80000000u };
+    const uint32_t rates[] = { 125000u, 250000u, 500000u, 1000000u };
+    const unsigned targets[] = { 750u, 800u, 875u };
+    unsigned solved = 0;
+    for (size_t c = 0; c < sizeof clocks / sizeof clocks[0]; ++c)
+        for (size_t r = 0; r < sizeof rates / sizeof rates[0]; ++r)
+            for (size_t s = 0; s < sizeof targets / sizeof targets[0]; ++s) {
+                ms_bxcan_timing t;
+                const ms_hal_status st = ms_bxcan_timing_compute(clocks[c], rates[r],
+                                                                 (uint16_t)targets[s], &t);
+                const unsigned ref = best_sp_error(clocks[c], rates[r], targets[s]);
+                if (ref == 10000u) {
+                    MS_CHECK_MSG(st == MS_HAL_EINVAL, "%u Hz / %u bit/s: no exact timing exists",
+                                 (unsigned)clocks[c], (unsigned)rates[r]);
+                    continue;
+                }
+                MS_CHECK_EQ_INT(st, MS_HAL_OK);
+                if (st != MS_HAL_OK)
+                    continue;
+                solved++;
+                const uint32_t n = 1u + t.ts1 + t.ts2;
+                MS_CHECK_MSG((uint64_t)t.brp * n * rates[r] == clocks[c], "bitrate not exact");
+                MS_CHECK(t.ts1 >= 1u && t.ts1 <= 16u && t.ts2 >= 2u && t.ts2 <= 8u && n >= 8u);
+                const unsigned e = t.sample_point_permille > targets[s]
+                                       ? t.sample_point_permille - targets[s]
+                                       : targets[s] - t.sample_point_permille;
+                MS_CHECK_MSG(e == ref, "%u Hz %u bit/s target %u: error %u, best possible %u",
+                             (unsigned)clocks[c], (unsigned)rates[r], targets[s], e, ref);
+            }
+    MS_CHECK(solved > 50u);
+    ms_bxcan_timing t;
+    MS_CHECK_EQ_INT(ms_bxcan_timing_compute(42000000u, 470000u, 875u, &t), MS_HAL_EINVAL);
+    MS_CHECK_EQ_INT(ms_bxcan_timing_compute(42000000u, 0u, 875u, &t), MS_HAL_EINVAL);
+    MS_CHECK_EQ_INT(ms_bxcan_timing_compute(42000000u, 500000u, 1000u, &t), MS_HAL_EINVAL);
+}
+
+static void test_init_registers(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const ms_bxcan_regs *r = &g_bxcan_model.regs;
+    MS_CHECK_EQ_INT(r->MSR & (MS_BXCAN_MSR_INAK | MS_BXCAN_MSR_SLAK), 0);    /* normal mode */
+    MS_CHECK(r->MCR & MS_BXCAN_MCR_TXFP);
+    MS_CHECK(r->MCR & MS_BXCAN_MCR_ABOM);
+    MS_CHECK(!(r->MCR & (MS_BXCAN_MCR_NART | MS_BXCAN_MCR_TTCM | MS_BXCAN_MCR_SLEEP |
+                         MS_BXCAN_MCR_INRQ)));
+    MS_CHECK_EQ_INT(r->BTR, 0x001A0005);
+    const uint32_t want_ier = MS_BXCAN_IER_TMEIE | MS_BXCAN_IER_FMPIE0 | MS_BXCAN_IER_EWGIE |
+                              MS_BXCAN_IER_EPVIE | MS_BXCAN_IER_BOFIE | MS_BXCAN_IER_ERRIE;
+    MS_CHECK_EQ_INT(r->IER & want_ier, want_ier);
+    MS_CHECK_EQ_INT(r->FMR & MS_BXCAN_FMR_FINIT, 0);
+    MS_CHECK_EQ_INT(r->FA1R, 1);   /* one accept-all bank */
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+    /* Accept-all: standard, extended and remote frames all reach FIFO 0. */
+    ms_can_frame a = mkframe(0x123, 0, 8, 1), b = mkframe(0x1ABCDEF0, MS_CAN_FLAG_EXTENDED, 3, 2);
+    ms_can_frame rtr = mkframe(0x7FF, MS_CAN_FLAG_RTR, 0, 0);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&a), 1);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&b), 1);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&rtr), 1);
+
+    ms_bxcan_config lb = base_cfg();
+    lb.loopback = true;
+    lb.silent = true;
+    lb.enable_irqs = false;
+    MS_CHECK_EQ_INT(start(&lb), MS_HAL_OK);
+    MS_CHECK_EQ_INT(r->BTR, 0x001A0005u | MS_BXCAN_BTR_LBKM | MS_BXCAN_BTR_SILM);
+    MS_CHECK_EQ_INT(r->IER, 0);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_init_failures(void)
+{
+    ms_bxcan_config c = base_cfg();
+    g_bxcan_model.stuck_init = true;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_EIO);    /* bounded wait, then an error */
+    g_bxcan_model.stuck_init = false;
+    c.bitrate = 470000u;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_EINVAL);
+    c = base_cfg();
+    c.now_us = NULL;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_EINVAL);
+    c = base_cfg();
+    c.first_filter_bank = 20u;
+    c.n_filter_banks = 14u;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_EINVAL);
+    c = base_cfg();
+    bxcan_model_reset();
+    MS_CHECK_EQ_INT(ms_bxcan_init(&dev, &g_bxcan_model.regs, &c, ring, 1u), MS_HAL_EINVAL);
+}
+
+static void test_send_encoding_and_mailboxes(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const ms_can_frame f[4] = { mkframe(0x181, 0, 8, 10),
+                                mkframe(0x18FF1234, MS_CAN_FLAG_EXTENDED, 5, 20),
+                                mkframe(0x7FF, MS_CAN_FLAG_RTR, 2, 0),
+                                mkframe(0x100, 0, 1, 30) };
+    for (int i = 0; i < 3; ++i)
+        MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f[i]), MS_HAL_OK);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f[3]), MS_HAL_EBUSY);   /* all three pending */
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 3);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+    for (unsigned i = 0; i < 3u && i < g_bxcan_model.n_sent; ++i) {
+        const ms_can_frame *s = &g_bxcan_model.sent[i];
+        MS_CHECK_EQ_INT(s->id, f[i].id);
+        MS_CHECK_EQ_INT(s->flags, f[i].flags);
+        MS_CHECK_EQ_INT(s->len, f[i].len);
+        MS_CHECK(memcmp(s->data, f[i].data, 8) == 0);
+    }
+    /* Raw encoding of mailbox 0: STID at bit 21, DLC, little-endian data words. */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.tx[0].TIR, (0x181u << 21) | MS_BXCAN_TIR_TXRQ);
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.tx[0].TDTR & 0xF, 8);
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.tx[0].TDLR,
+                    10u | (27u << 8) | (44u << 16) | ((uint32_t)61u << 24));
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.tx[1].TIR,
+                    (0x18FF1234u << 3) | MS_BXCAN_IR_IDE | MS_BXCAN_TIR_TXRQ);
+
+    /* TX complete on mailbox 1 raises the TX interrupt; the ISR acknowledges it. */
+    bxcan_model_tx_complete(1, true);
+    MS_CHECK(bxcan_model_irq_tx());
+    service_irqs();
+    MS_CHECK(!bxcan_model_irq_tx());
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.TSR & (MS_BXCAN_TSR_RQCP(1) | MS_BXCAN_TSR_TXOK(1)), 0);
+    MS_CHECK_EQ_INT(dev.stats.tx_completed, 1);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f[3]), MS_HAL_OK);      /* the freed mailbox */
+    MS_CHECK_EQ_INT(g_bxcan_model.sent_mailbox[3], 1);
+    bxcan_model_tx_complete(0, false);
+    service_irqs();
+    MS_CHECK_EQ_INT(dev.stats.tx_error, 1);
+
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.tx_frames, 4);
+    MS_CHECK_EQ_INT(e.tx_dropped, 1);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+
+    /* Frames the controller cannot carry. */
+    ms_can_frame bad = mkframe(0x800, 0, 8, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &bad), MS_HAL_EINVAL);
+    bad = mkframe(0x20000000u, MS_CAN_FLAG_EXTENDED, 8, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &bad), MS_HAL_EINVAL);
+    bad = mkframe(0x10, 0, 8, 0);
+    bad.len = 9;
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &bad), MS_HAL_EINVAL);
+}
+
+static void test_receive_via_interrupt(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const ms_can_frame in[3] = { mkframe(0x101, 0, 8, 5), mkframe(0x1234567, MS_CAN_FLAG_EXTENDED, 4, 9),
+                                 mkframe(0x055, MS_CAN_FLAG_RTR, 0, 0) };
+    for (int i = 0; i < 3; ++i)
+        MS_CHECK_EQ_INT(bxcan_model_rx(&in[i]), 1);
+    MS_CHECK(bxcan_model_irq_rx0());
+    clock_us = 777u;
+    service_irqs();
+    MS_CHECK(!bxcan_model_irq_rx0());
+    MS_CHECK_EQ_INT(g_bxcan_model.fifo_n, 0);
+    for (int i = 0; i < 3; ++i) {
+        ms_can_frame out;
+        MS_CHECK_EQ_INT(ms_bxcan_recv(&dev, &out), MS_HAL_OK);
+        MS_CHECK_EQ_INT(out.id, in[i].id);
+        MS_CHECK_EQ_INT(out.flags, in[i].flags);
+        MS_CHECK_EQ_INT(out.len, in[i].len);
+        MS_CHECK(memcmp(out.data, in[i].data, in[i].len) == 0);
+        MS_CHECK_EQ_INT(out.timestamp_us, 777);
+    }
+    ms_can_frame out;
+    MS_CHECK_EQ_INT(ms_bxcan_recv(&dev, &out), MS_HAL_EMPTY);
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.rx_frames, 3);
+    MS_CHECK_EQ_INT(e.rx_overflow, 0);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_receive_overflows(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    /* Hardware overrun: four frames before the ISR runs. */
+    for (uint8_t i = 0; i < 4u; ++i) {
+        ms_can_frame f = mkframe(0x200u + i, 0, 1, i);
+        MS_CHECK_EQ_INT(bxcan_model_rx(&f), i < 3u ? 1 : 2);
+    }
+    service_irqs();
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.RF0R & MS_BXCAN_RFR_FOVR, 0);  /* cleared by the driver */
+    MS_CHECK_EQ_INT(dev.stats.hw_rx_overrun, 1);
+    ms_can_frame out;
+    uint32_t ids[3] = { 0, 0, 0 };
+    for (int i = 0; i < 3; ++i) {
+        MS_CHECK_EQ_INT(ms_bxcan_recv(&dev, &out), MS_HAL_OK);
+        ids[i] = out.id;
+    }
+    MS_CHECK_EQ_INT(ids[2], 0x203);   /* RFLM = 0: the newest frame replaced the last */
+    /* Ring overflow: 8 slots hold 7 frames; the 8th and later are dropped and counted. */
+    for (uint8_t i = 0; i < 10u; ++i) {
+        ms_can_frame f = mkframe(0x300u + i, 0, 1, i);
+        MS_CHECK_EQ_INT(bxcan_model_rx(&f), 1);
+        service_irqs();
+    }
+    unsigned got = 0;
+    while (ms_bxcan_recv(&dev, &out) == MS_HAL_OK)
+        got++;
+    MS_CHECK_EQ_INT(got, 7);
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.rx_overflow, 1 + 3);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_filters(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const uint32_t ids[5] = { 0x100, 0x101, 0x280, 0x7FF, 0x000 };
+    MS_CHECK_EQ_INT(ms_bxcan_set_filters(&dev, ids, 5), MS_HAL_OK);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.FA1R, 0x3);           /* two banks of 4 */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.FM1R & 0x3, 0x3);     /* list mode */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.FS1R & 0x3, 0x0);     /* 16-bit scale */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.filter[0].FR1, (0x100u << 5) | (0x101u << 21));
+    for (size_t i = 0; i < 5; ++i) {
+        ms_can_frame f = mkframe(ids[i], 0, 2, 1);
+        MS_CHECK_MSG(bxcan_model_rx(&f) == 1, "id 0x%x must pass", (unsigned)ids[i]);
+        service_irqs();
+    }
+    const uint32_t other[] = { 0x102, 0x0FF, 0x281, 0x7FE, 0x001, 0x400 };
+    for (size_t i = 0; i < sizeof other / sizeof other[0]; ++i) {
+        ms_can_frame f = mkframe(other[i], 0, 2, 1);
+        MS_CHECK_MSG(bxcan_model_rx(&f) == 0, "id 0x%x must be rejected", (unsigned)other[i]);
+    }
+    ms_can_frame ext = mkframe(0x100, MS_CAN_FLAG_EXTENDED, 2, 1);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&ext), 0);
+    ms_can_frame ext_same_stid = mkframe(0x100u << 18, MS_CAN_FLAG_EXTENDED, 2, 1);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&ext_same_stid), 0);
+    ms_can_frame rtr = mkframe(0x100, MS_CAN_FLAG_RTR, 0, 0);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&rtr), 0);
+
+    /* Bad lists change nothing. */
+    const uint32_t bad[2] = { 0x100, 0x800 };
+    MS_CHECK_EQ_INT(ms_bxcan_set_filters(&dev, bad, 2), MS_HAL_EINVAL);
+    uint32_t many[57];
+    for (uint32_t i = 0; i < 57u; ++i)
+        many[i] = i;
+    MS_CHECK_EQ_INT(ms_bxcan_set_filters(&dev, many, 57), MS_HAL_EINVAL);
+    MS_CHECK_EQ_INT(ms_bxcan_set_filters(&dev, many, 56), MS_HAL_OK);   /* 14 banks x 4 */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.FA1R, 0x3FFF);
+    ms_can_frame f55 = mkframe(55, 0, 1, 0), f56 = mkframe(56, 0, 1, 0);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&f55), 1);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&f56), 0);
+    service_irqs();
+    /* Back to accept-all. */
+    MS_CHECK_EQ_INT(ms_bxcan_set_filters(&dev, NULL, 0), MS_HAL_OK);
+    MS_CHECK_EQ_INT(bxcan_model_rx(&f56), 1);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_error_states(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    ms_hal_errors e;
+    bxcan_model_set_errors(100, 3);          /* error warning */
+    MS_CHECK(bxcan_model_irq_sce());
+    service_irqs();
+    MS_CHECK(!bxcan_model_irq_sce());        /* ERRI acknowledged */
+    bxcan_model_set_errors(130, 3);          /* error passive */
+    service_irqs();
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.error_warning, 1);
+    MS_CHECK_EQ_INT(e.error_passive, 1);
+    MS_CHECK_EQ_INT(e.bus_off, 0);
+    MS_CHECK_EQ_INT(e.tec, 130);
+    MS_CHECK_EQ_INT(e.rec, 3);
+
+    bxcan_model_set_errors(256, 3);          /* bus-off */
+    service_irqs();
+    const ms_can_frame f = mkframe(0x10, 0, 1, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_EBUSOFF);
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.bus_off, 1);
+    MS_CHECK_EQ_INT(e.tx_dropped, 1);
+
+    /* ABOM recovery (hardware), seen by the periodic poll; then a second bus-off. */
+    bxcan_model_set_errors(0, 0);
+    ms_bxcan_poll(&dev);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_OK);
+    bxcan_model_set_errors(300, 0);
+    service_irqs();
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.bus_off, 2);
+    MS_CHECK_EQ_INT(e.error_passive, 2);
+
+    /* A bus error: counted once, LEC re-armed to 7. */
+    bxcan_model_set_errors(0, 0);
+    ms_bxcan_poll(&dev);
+    bxcan_model_set_lec(3);                  /* acknowledgment error */
+    MS_CHECK(bxcan_model_irq_sce());
+    service_irqs();
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.error_frames, 1);
+    MS_CHECK_EQ_INT((g_bxcan_model.regs.ESR & MS_BXCAN_ESR_LEC) >> MS_BXCAN_ESR_LEC_SHIFT, 7);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_tx_timeout_abort(void)
+{
+    ms_bxcan_config c = base_cfg();
+    c.tx_timeout_us = 5000u;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const ms_can_frame f = mkframe(0x181, 0, 8, 1);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_OK);
+    clock_us += 5000u;
+    ms_bxcan_poll(&dev);                      /* exactly at the limit: kept */
+    MS_CHECK_EQ_INT(g_bxcan_model.aborted[0], 0);
+    clock_us += 1u;
+    ms_bxcan_poll(&dev);
+    MS_CHECK_EQ_INT(g_bxcan_model.aborted[0], 1);
+    MS_CHECK(g_bxcan_model.regs.TSR & MS_BXCAN_TSR_TME(0));
+    ms_bxcan_poll(&dev);                      /* acknowledges the aborted mailbox */
+    MS_CHECK_EQ_INT(g_bxcan_model.regs.TSR & MS_BXCAN_TSR_RQCP(0), 0);
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.tx_timeout, 1);
+    MS_CHECK_EQ_INT(dev.stats.tx_completed, 0);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_hal_ops_table(void)
+{
+    const ms_bxcan_config c = base_cfg();
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    const ms_hal h = { &ms_bxcan_hal_ops, &dev };
+    uint64_t t = 0;
+    clock_us = 4242u;
+    MS_CHECK_EQ_INT(ms_hal_now_us(&h, &t), MS_HAL_OK);
+    MS_CHECK_EQ_INT(t, 4242);
+    const uint32_t ids[1] = { 0x321 };
+    MS_CHECK_EQ_INT(ms_hal_can_set_filters(&h, ids, 1), MS_HAL_OK);
+    ms_can_frame f = mkframe(0x321, 0, 3, 7), g;
+    MS_CHECK_EQ_INT(bxcan_model_rx(&f), 1);
+    service_irqs();
+    MS_CHECK_EQ_INT(ms_hal_can_recv(&h, &g), MS_HAL_OK);
+    MS_CHECK_EQ_INT(g.id, 0x321);
+    MS_CHECK_EQ_INT(ms_hal_can_recv(&h, &g), MS_HAL_EMPTY);
+    MS_CHECK_EQ_INT(ms_hal_can_send(&h, &f), MS_HAL_OK);
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_hal_can_get_errors(&h, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.tx_frames, 1);
+    MS_CHECK_EQ_INT(ms_hal_sleep_until_us(&h, 10u), MS_HAL_ENOTSUP);
+}
+
+int main(void)
+{
+    MS_RUN(test_timing_500k_at_42mhz);
+    MS_RUN(test_timing_properties);
+    MS_RUN(test_init_registers);
+    MS_RUN(test_init_failures);
+    MS_RUN(test_send_encoding_and_mailboxes);
+    MS_RUN(test_receive_via_interrupt);
+    MS_RUN(test_receive_overflows);
+    MS_RUN(test_filters);
+    MS_RUN(test_error_states);
+    MS_RUN(test_tx_timeout_abort);
+    MS_RUN(test_hal_ops_table);
+    return ms_test_finish();
+}
