@@ -1,6 +1,6 @@
 # Maneuvers (issue 4): DLC/SLC course and cost, eq. 5.1, the lane-change runner,
 # the SVG writer and the maneuver plots.  Owned by the maneuver work.
-SIM_SRCS += sim/ms_course.c sim/ms_lanefn.c sim/ms_svg.c
+SIM_SRCS += sim/ms_course.c sim/ms_lanefn.c sim/ms_svg.c sim/ms_dlc.c sim/ms_plots.c
 
 # The pure tests link only the objects they test, so they build while others'
 # parts of libmssim are in progress.

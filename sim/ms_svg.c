@@ -354,16 +354,35 @@ void ms_svg_text(ms_svg *s, double x, double y, const char *anchor, const char *
     out(s, "</text>\n");
 }
 
-void ms_svg_legend(ms_svg *s, int where)
+static double legend_width(const ms_svg *s)
 {
-    if (s->n_leg == 0)
-        return;
     size_t longest = 0;
     for (int i = 0; i < s->n_leg; i++)
         if (strlen(s->leg[i].label) > longest)
             longest = strlen(s->leg[i].label);
-    double w = 40.0 + 7.0 * (double)longest, h = 8.0 + 16.0 * s->n_leg;
-    double x = where == 1 ? s->px + 8 : s->px + s->pw - w - 8, y = s->py + 8;
+    return 40.0 + 7.0 * (double)longest;
+}
+
+void ms_svg_legend(ms_svg *s, int where)
+{
+    double w = legend_width(s);
+    ms_svg_legend_at(s, where == 1 ? s->px + 8 : s->px + s->pw - w - 8, s->py + 8);
+}
+
+void ms_svg_text_px(ms_svg *s, double x_px, double y_px, const char *anchor, double size_px, const char *text)
+{
+    out(s, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%.1f\" text-anchor=\"", x_px, y_px, size_px);
+    out_escaped(s, anchor ? anchor : "start");
+    out(s, "\">");
+    out_escaped(s, text);
+    out(s, "</text>\n");
+}
+
+void ms_svg_legend_at(ms_svg *s, double x, double y)
+{
+    if (s->n_leg == 0)
+        return;
+    double w = legend_width(s), h = 8.0 + 16.0 * s->n_leg;
     out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"white\" fill-opacity=\"0.85\" "
            "stroke=\"#888888\"/>\n", x, y, w, h);
     for (int i = 0; i < s->n_leg; i++) {

@@ -86,6 +86,12 @@ void ms_svg_text(ms_svg *s, double x, double y, const char *anchor, const char *
 /* Draw the legend of the current panel in its top-right corner (where = 0) or top-left (where = 1). */
 void ms_svg_legend(ms_svg *s, int where);
 
+/* Draw the legend of the current panel with its top-left corner at pixel (x_px, y_px). */
+void ms_svg_legend_at(ms_svg *s, double x_px, double y_px);
+
+/* Text at a pixel position (anchor "start", "middle" or "end"; size in px). */
+void ms_svg_text_px(ms_svg *s, double x_px, double y_px, const char *anchor, double size_px, const char *text);
+
 /* Pixel coordinates of a data point in the current panel. */
 double ms_svg_px(const ms_svg *s, double x);
 double ms_svg_py(const ms_svg *s, double y);

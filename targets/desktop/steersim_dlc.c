@@ -1,9 +1,299 @@
-/* PLACEHOLDER until issue 4 lands: owned by the maneuver work. */
+/* steersim_dlc.c - `steersim dlc` (NATO double lane change) and `steersim slc`
+ * (single lane change): eq. 5.1 through the steering core into the vehicle
+ * model, the course cost and the lane-change report (METHOD.md section 5). */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ms_dlc.h"
+#include "ms_plots.h"
+#include "ms_trace.h"
 #include "steersim.h"
+
+static void usage(FILE *f, const char *cmd)
+{
+    int single = !strcmp(cmd, "slc");
+    fprintf(f,
+            "usage: steersim %s [options]\n"
+            "%s at constant speed on the built-in reference 8x8:\n"
+            "eq. 5.1%s gives axle 1's reference wheel angle; the steering core maps it to every\n"
+            "wheel (Ackermann; above its AWS speed limit the rear axles stay at 0).\n"
+            "options:\n"
+            "  --params %s\n"
+            "                     eq. 5.1 parameters, deg and s (default: the built-in example\n"
+            "                     %s)\n"
+            "  --angles L1,L2,L3,L4,R1,R2,R3,R4\n"
+            "                     maximum wheel angles, deg, thesis signs, left turn (default: the\n"
+            "                     lane-change study's -29,-16,13.7,27,-26.5,-13.6,8.39,23)\n"
+            "  --speed KMH        target speed (default 80; allowed 1.8 .. 120)\n"
+            "  --duration S       simulated time (default 20; allowed (0, 600])\n"
+            "  --start M          course start ahead of the initial CoG (default 42)\n"
+            "  --dt S             model step, must divide 0.01 (default 0.002)\n"
+            "  --model NAME       nonlinear (default) or bicycle\n"
+            "  --csv FILE         time series (one row per --interval), header with units\n"
+            "  --svg FILE         plot: course, corner paths, violations, time plots\n"
+            "  --interval S       CSV/SVG sampling interval (default 0.01; >= dt)\n"
+            "  --help             this text\n"
+            "output: key=value lines (cost=, passed=, max_steer_pct=, ...) then a table.\n"
+            "cost = sum over the 4 body corners and every 10 ms sample of the distance (mm)\n"
+            "outside the allowed band; 0 = clean pass.  exit status: 0 run done (pass or not),\n"
+            "1 run failed, 2 usage error.\n",
+            cmd, single ? "Single lane change (METHOD.md 5, first half of eq. 5.1)" : "NATO double lane change (METHOD.md 5)",
+            single ? " (first bracket)" : "", single ? "a1,b1,c1,d1" : "a1,b1,c1,d1,a2,b2,c2,d2",
+            single ? "3.5,3.25,3.9,4.0" : "in docs/maneuvers.md");
+}
+
+/* Parse a comma-separated list of exactly n numbers; 0 or -1. */
+static int parse_list(const char *s, double *v, int n)
+{
+    const char *p = s;
+    for (int i = 0; i < n; i++) {
+        char *end;
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (end == p || errno != 0 || !isfinite(v[i]))
+            return -1;
+        p = end;
+        if (i + 1 < n) {
+            if (*p != ',')
+                return -1;
+            p++;
+        }
+    }
+    return *p == '\0' ? 0 : -1;
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi, const char *range, double *v)
+{
+    char *end;
+    errno = 0;
+    double x = strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !isfinite(x) || x < lo || x > hi) {
+        fprintf(stderr, "steersim: %s: '%s' is not allowed (allowed: %s)\n", opt, s, range);
+        return -1;
+    }
+    *v = x;
+    return 0;
+}
+
+static void wheel_name(char *buf, size_t n, int w)
+{
+    if (w < 0)
+        snprintf(buf, n, "-");
+    else
+        snprintf(buf, n, "%c%d", (w & 1) ? 'R' : 'L', (w / 2) % 100 + 1);
+}
+
 int steersim_dlc_main(int argc, char **argv, int single)
 {
-    (void)argc; (void)argv; (void)single;
-    fprintf(stderr, "steersim dlc: not implemented yet\n");
-    return 2;
+    const char *cmd = single ? "slc" : "dlc";
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.single = single != 0;
+    ms_lane_params lp = ms_lane_params_example;
+    if (single) {   /* the single lane change's own example: the first bracket, retuned */
+        const ms_lane_params slc = { 3.5, 3.25, 3.9, 4.0, 0, 0, 0, 0 };
+        lp = slc;
+    }
+    int32_t angles_mdeg[2 * MS_MAX_AXLES];
+    bool have_angles = false;
+    int n_angles = 0;
+    const char *csv = NULL, *svg = NULL;
+    double interval = 0.01;
+
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout, cmd);
+            return 0;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "steersim %s: unknown option or missing value: '%s' (see --help)\n", cmd, a);
+            return 2;
+        }
+        const char *v = argv[++i];
+        double x;
+        if (!strcmp(a, "--params")) {
+            double p[MS_LANE_N_PARAMS] = { 0 };
+            int n = single ? 4 : MS_LANE_N_PARAMS;
+            if (parse_list(v, p, n) != 0 && !(single && parse_list(v, p, MS_LANE_N_PARAMS) == 0)) {
+                fprintf(stderr, "steersim %s: --params: '%s' is not %d comma-separated numbers (%s)\n", cmd, v, n,
+                        single ? "a1,b1,c1,d1" : "a1,b1,c1,d1,a2,b2,c2,d2");
+                return 2;
+            }
+            ms_lane_params_from_array(&lp, p);
+        } else if (!strcmp(a, "--angles")) {
+            double d[2 * MS_MAX_AXLES];
+            n_angles = 0;
+            for (int n = 2; n <= 2 * MS_MAX_AXLES; n += 2)
+                if (parse_list(v, d, n) == 0)
+                    n_angles = n;
+            if (n_angles == 0) {
+                fprintf(stderr, "steersim %s: --angles: '%s' is not 2 x n_axles comma-separated numbers "
+                                "(deg, order L1..Ln,R1..Rn)\n", cmd, v);
+                return 2;
+            }
+            for (int k = 0; k < n_angles; k++) {
+                if (fabs(d[k]) > 89.0) {
+                    fprintf(stderr, "steersim %s: --angles: value %d (%g deg) outside -89 .. 89 deg\n", cmd, k + 1,
+                            d[k]);
+                    return 2;
+                }
+                angles_mdeg[k] = (int32_t)lrint(d[k] * 1000.0);
+            }
+            have_angles = true;
+        } else if (!strcmp(a, "--speed")) {
+            if (parse_num(a, v, 1.8, 120.0, "1.8 .. 120 km/h", &x))
+                return 2;
+            o.speed_mps = x / 3.6;
+        } else if (!strcmp(a, "--duration")) {
+            if (parse_num(a, v, 1e-3, 600.0, "0.001 .. 600 s", &x))
+                return 2;
+            o.duration_s = x;
+        } else if (!strcmp(a, "--start")) {
+            if (parse_num(a, v, 0.0, 1000.0, "0 .. 1000 m", &x))
+                return 2;
+            o.course_start_m = x;
+        } else if (!strcmp(a, "--dt")) {
+            if (parse_num(a, v, 1e-5, 0.01, "1e-5 .. 0.01 s, dividing 0.01 s", &x))
+                return 2;
+            o.dt_s = x;
+        } else if (!strcmp(a, "--interval")) {
+            if (parse_num(a, v, 0.0, 10.0, "0 .. 10 s", &x))
+                return 2;
+            interval = x;
+        } else if (!strcmp(a, "--model")) {
+            if (!strcmp(v, "nonlinear"))
+                o.model = MS_MODEL_NONLINEAR;
+            else if (!strcmp(v, "bicycle"))
+                o.model = MS_MODEL_BICYCLE;
+            else {
+                fprintf(stderr, "steersim %s: --model: '%s' is not allowed (allowed: nonlinear, bicycle)\n", cmd, v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--csv")) {
+            csv = v;
+        } else if (!strcmp(a, "--svg")) {
+            svg = v;
+        } else {
+            fprintf(stderr, "steersim %s: unknown option '%s' (see --help)\n", cmd, a);
+            return 2;
+        }
+    }
+
+    ms_vehicle_params vp = ms_vehicle_ref8x8;
+    if (have_angles && n_angles != 2 * vp.n_axles) {
+        fprintf(stderr, "steersim %s: --angles: %d values given, the vehicle has %u axles (needs %u)\n", cmd,
+                n_angles, (unsigned)vp.n_axles, 2u * vp.n_axles);
+        return 2;
+    }
+    ms_lane_check why;
+    if (!ms_lane_params_validate(&lp, o.single, &why)) {
+        double pv[MS_LANE_N_PARAMS];
+        ms_lane_params_to_array(&lp, pv);
+        fprintf(stderr, "steersim %s: --params: %s = %g: %s\n", cmd, ms_lane_param_name(why.param),
+                pv[why.param >= 0 && why.param < MS_LANE_N_PARAMS ? why.param : 0], why.rule);
+        return 2;
+    }
+
+    ms_trace tr;
+    ms_trace_sample *buf = NULL;
+    if (csv || svg) {
+        if (interval > 0.0 && interval < o.dt_s)
+            interval = o.dt_s;
+        size_t cap = (size_t)(o.duration_s / (interval > 0.0 ? interval : o.dt_s)) + 4;
+        buf = calloc(cap, sizeof *buf);
+        if (!buf) {
+            fprintf(stderr, "steersim %s: out of memory for %zu trace samples\n", cmd, cap);
+            return 1;
+        }
+        ms_trace_init(&tr, buf, cap, interval, vp.n_axles);
+    }
+    ms_dlc_result r;
+    fprintf(stderr, "steersim %s: simulating %.1f s at %.1f km/h...\n", cmd, o.duration_s, o.speed_mps * 3.6);
+    ms_dlc_status st =
+        ms_dlc_run_local(&vp, &o, &lp, have_angles ? angles_mdeg : NULL, buf ? &tr : NULL, &r);
+    if (st == MS_DLC_E_OPTS || st == MS_DLC_E_PARAMS || st == MS_DLC_E_CONFIG || st == MS_DLC_E_COURSE) {
+        fprintf(stderr, "steersim %s: %s: %s: %s\n", cmd, ms_dlc_status_name(st), r.field, r.rule);
+        free(buf);
+        return 2;
+    }
+    if (st != MS_DLC_OK) {
+        fprintf(stderr, "steersim %s: %s at t = %.3f s: %s %s (figures below cover the part simulated)\n", cmd,
+                ms_dlc_status_name(st), r.simulated_s, r.field, r.rule);
+    }
+
+    const ms_course *c = &r.course;
+    char wfz[8], wsl[8];
+    wheel_name(wfz, sizeof wfz, r.min_fz_wheel);
+    wheel_name(wsl, sizeof wsl, r.max_slip_wheel);
+    printf("maneuver=%s\n", single ? "single_lane_change" : "double_lane_change");
+    printf("status=%s\n", st == MS_DLC_OK ? "ok" : ms_dlc_status_name(st));
+    printf("params=%g,%g,%g,%g,%g,%g,%g,%g\n", lp.a1, lp.b1, lp.c1, lp.d1, lp.a2, lp.b2, lp.c2, lp.d2);
+    printf("speed_target_kmh=%.3f\n", o.speed_mps * 3.6);
+    printf("course_track_B_m=%.4f\ncourse_span_L_m=%.4f\ncourse_W1_m=%.4f\ncourse_W2_m=%.4f\n", c->track_m,
+           c->span_m, c->w1_m, c->w2_m);
+    printf("course_start_m=%.3f\ncourse_end_m=%.3f\n", c->start_x_m, c->end_x_m);
+    printf("cost_sample_interval_s=%.3f\n", MS_DLC_COST_DT_S);
+    printf("cost=%.1f\n", r.cost_mm);
+    printf("fitness=%.1f\n", -r.cost_mm);
+    printf("passed=%d\n", r.passed ? 1 : 0);
+    for (int k = 0; k < MS_COURSE_CORNERS; k++)
+        printf("cost_%s=%.1f\n", ms_course_corner_name(k), r.cost.corner_cost_mm[k]);
+    for (int k = 0; k < c->n_sec; k++)
+        printf("cost_%s=%.1f\n", ms_course_section_name(k), r.cost.section_cost_mm[k]);
+    printf("max_violation_mm=%.1f\n", r.cost.max_violation_mm);
+    printf("max_steer_pct=%.2f\n", r.max_steer_pct);
+    printf("min_speed_kmh=%.3f\nmax_speed_kmh=%.3f\n", r.min_speed_kmh, r.max_speed_kmh);
+    printf("max_throttle_pct=%.2f\nmax_brake_pct=%.2f\n", r.max_throttle_pct, r.max_brake_pct);
+    printf("max_lat_acc_g=%.4f\nmax_lat_acc_body_g=%.4f\n", r.max_lat_acc_g, r.max_lat_acc_body_g);
+    printf("max_yaw_rate_dps=%.3f\n", r.max_yaw_rate_dps);
+    printf("max_roll_deg=%.3f\n", r.max_roll_deg);
+    printf("min_fz_n=%.1f\nmin_fz_wheel=%s\n", r.min_fz_n, wfz);
+    printf("max_slip_deg=%.3f\nmax_slip_wheel=%s\n", r.max_slip_deg, wsl);
+    printf("lift_off=%d\nlifted_mask=0x%04x\n", r.lift_off ? 1 : 0, (unsigned)r.lifted_mask);
+    printf("max_steer_L1_deg=%.3f\nmax_steer_R1_deg=%.3f\n", r.max_front_steer_deg[0], r.max_front_steer_deg[1]);
+    printf("max_rear_steer_deg=%.6f\n", r.max_rear_steer_deg);
+    printf("rear_authority_min=%.4f\nrear_authority_max=%.4f\n", r.min_rear_authority, r.max_rear_authority);
+    printf("core_status=0x%04x\ncore_safe_steps=%ld\n", (unsigned)r.core_status, r.core_safe_steps);
+    printf("final_y_m=%.3f\nfinal_yaw_deg=%.3f\n", r.final_y_m, r.final_yaw_deg);
+    printf("simulated_s=%.3f\n", r.simulated_s);
+
+    printf("\n%s, %.0f km/h: %s (cost %.0f mm)\n", single ? "Single lane change" : "Double lane change",
+           o.speed_mps * 3.6, r.passed ? "PASSED" : "FAILED", r.cost_mm);
+    printf("  %-34s %10.1f %%\n", "max steering (front-left / max)", r.max_steer_pct);
+    printf("  %-34s %10.2f km/h\n", "min speed", r.min_speed_kmh);
+    printf("  %-34s %10.1f %%\n", "max throttle demand", r.max_throttle_pct);
+    printf("  %-34s %10.3f g\n", "max lateral acceleration (CoG)", r.max_lat_acc_g);
+    printf("  %-34s %10.2f deg/s\n", "max yaw rate", r.max_yaw_rate_dps);
+    printf("  %-34s %10.2f deg\n", "max roll", r.max_roll_deg);
+    printf("  %-34s %10.0f N (%s)%s\n", "min tire normal force", r.min_fz_n, wfz, r.lift_off ? " LIFT-OFF" : "");
+    printf("  %-34s %10.2f deg (%s)\n", "max tire slip angle", r.max_slip_deg, wsl);
+    printf("  %-34s %10.4f deg\n", "max rear-axle command (axles 3-4)", r.max_rear_steer_deg);
+
+    int rc = st == MS_DLC_OK ? 0 : 1;
+    char err[300];
+    if (csv && buf) {
+        if (ms_trace_write_csv(&tr, csv, err, sizeof err) != 0) {
+            fprintf(stderr, "steersim %s: --csv: %s\n", cmd, err);
+            rc = 1;
+        } else {
+            fprintf(stderr, "steersim %s: wrote %s (%zu rows%s)\n", cmd, csv, tr.n,
+                    tr.dropped ? ", some dropped" : "");
+        }
+    }
+    if (svg && buf) {
+        char title[128];
+        snprintf(title, sizeof title, "steersim %s", cmd);
+        if (ms_plot_dlc_svg(svg, &tr, &r, &vp, title, err, sizeof err) != 0) {
+            fprintf(stderr, "steersim %s: --svg: %s\n", cmd, err);
+            rc = 1;
+        } else {
+            fprintf(stderr, "steersim %s: wrote %s\n", cmd, svg);
+        }
+    }
+    free(buf);
+    return rc;
 }

@@ -1,0 +1,336 @@
+/* ms_dlc.c - the lane-change maneuvers and their report (see ms_dlc.h). */
+#include "ms_dlc.h"
+
+#include <math.h>
+#include <string.h>
+
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+#define G_MPS2 9.80665
+#define RAD2DEG (180.0 / M_PI)
+
+const int32_t ms_dlc_default_angles_mdeg[8] = {
+    -29000, -16000, 13700, 27000,   /* L1 L2 L3 L4 */
+    -26500, -13600, 8390, 23000     /* R1 R2 R3 R4 */
+};
+
+void ms_dlc_opts_default(ms_dlc_opts *o)
+{
+    o->model = MS_MODEL_NONLINEAR;
+    o->single = false;
+    o->speed_mps = MS_DLC_SPEED_KMH / 3.6;
+    o->duration_s = 20.0;
+    o->course_start_m = MS_COURSE_START_M;
+    o->dt_s = MS_DLC_DEFAULT_DT_S;
+    o->steer_period_us = 10000;
+    o->stop_after_course = false;
+}
+
+const char *ms_dlc_status_name(ms_dlc_status s)
+{
+    switch (s) {
+    case MS_DLC_OK: return "ok";
+    case MS_DLC_E_OPTS: return "option out of range";
+    case MS_DLC_E_PARAMS: return "invalid eq. 5.1 parameters";
+    case MS_DLC_E_COURSE: return "no course for this vehicle";
+    case MS_DLC_E_CONFIG: return "invalid steering configuration";
+    case MS_DLC_E_MODEL: return "vehicle model error";
+    case MS_DLC_E_PROVIDER: return "steering provider error";
+    }
+    return "unknown";
+}
+
+ms_course_status ms_dlc_course(const ms_vehicle_params *vp, const ms_dlc_opts *o, ms_course *c)
+{
+    double track = 0.0;
+    unsigned n = vp->n_axles;
+    if (n < 2 || n > MS_MAX_AXLES)
+        return MS_COURSE_E_SPAN;
+    for (unsigned a = 0; a < n; a++)
+        if ((double)vp->axle[a].track_m > track)
+            track = (double)vp->axle[a].track_m;
+    double span = (double)vp->axle[0].x_m - (double)vp->axle[n - 1].x_m;
+    return ms_course_init(c, track, span, o->course_start_m, o->single);
+}
+
+static ms_dlc_status fail(ms_dlc_result *res, ms_dlc_status st, const char *field, const char *rule)
+{
+    res->status = st;
+    res->field = field;
+    res->rule = rule;
+    res->passed = false;
+    return st;
+}
+
+static ms_dlc_status check_opts(const ms_dlc_opts *o, ms_dlc_result *res)
+{
+    if (o->model != MS_MODEL_NONLINEAR && o->model != MS_MODEL_BICYCLE)
+        return fail(res, MS_DLC_E_OPTS, "model", "nonlinear or bicycle");
+    if (!isfinite(o->speed_mps) || o->speed_mps < (double)MS_VEH_MIN_SPEED_MPS ||
+        o->speed_mps > (double)MS_VEH_MAX_SPEED_MPS)
+        return fail(res, MS_DLC_E_OPTS, "speed", "within the model's speed range 0.5 .. 45 m/s (1.8 .. 162 km/h)");
+    if (!isfinite(o->duration_s) || o->duration_s <= 0.0 || o->duration_s > 600.0)
+        return fail(res, MS_DLC_E_OPTS, "duration", "in (0, 600] s");
+    if (!isfinite(o->dt_s) || o->dt_s <= 0.0 || o->dt_s > 0.01)
+        return fail(res, MS_DLC_E_OPTS, "dt", "in (0, 0.01] s and dividing 0.01 s");
+    double k = MS_DLC_COST_DT_S / o->dt_s;
+    if (fabs(k - floor(k + 0.5)) > 1e-6)
+        return fail(res, MS_DLC_E_OPTS, "dt", "in (0, 0.01] s and dividing 0.01 s");
+    if (o->steer_period_us == 0 || o->steer_period_us > 100000)
+        return fail(res, MS_DLC_E_OPTS, "steer_period_us", "in 1 .. 100000 us");
+    double per = (double)o->steer_period_us * 1e-6 / o->dt_s;
+    if (fabs(per - floor(per + 0.5)) > 1e-6)
+        return fail(res, MS_DLC_E_OPTS, "steer_period_us", "a whole multiple of dt");
+    return MS_DLC_OK;
+}
+
+static void init_result(ms_dlc_result *res)
+{
+    memset(res, 0, sizeof *res);
+    res->field = "";
+    res->rule = "";
+    res->min_speed_kmh = INFINITY;
+    res->max_speed_kmh = -INFINITY;
+    res->min_fz_n = INFINITY;
+    res->min_fz_wheel = -1;
+    res->max_slip_wheel = -1;
+    res->min_rear_authority = INFINITY;
+    res->max_rear_authority = -INFINITY;
+}
+
+/* Fold one model output into the report. */
+static void observe(ms_dlc_result *res, const ms_vehicle_out *out, double steer_pct)
+{
+    unsigned nw = 2u * out->n_axles;
+    double sp = fabs(steer_pct);
+    if (sp > res->max_steer_pct)
+        res->max_steer_pct = sp;
+    double kmh = (double)out->speed_mps * 3.6;
+    if (kmh < res->min_speed_kmh)
+        res->min_speed_kmh = kmh;
+    if (kmh > res->max_speed_kmh)
+        res->max_speed_kmh = kmh;
+    double th = 100.0 * (double)out->throttle, br = 100.0 * (double)out->brake;
+    if (th > res->max_throttle_pct)
+        res->max_throttle_pct = th;
+    if (br > res->max_brake_pct)
+        res->max_brake_pct = br;
+    double ay = fabs((double)out->lat_acc_cog_mps2) / G_MPS2;
+    double ayb = fabs((double)out->lat_acc_body_mps2) / G_MPS2;
+    if (ay > res->max_lat_acc_g)
+        res->max_lat_acc_g = ay;
+    if (ayb > res->max_lat_acc_body_g)
+        res->max_lat_acc_body_g = ayb;
+    double r = fabs((double)out->yaw_rate_radps) * RAD2DEG;
+    if (r > res->max_yaw_rate_dps)
+        res->max_yaw_rate_dps = r;
+    double roll = fabs((double)out->roll_rad) * RAD2DEG;
+    if (roll > res->max_roll_deg)
+        res->max_roll_deg = roll;
+    for (unsigned w = 0; w < nw; w++) {
+        double fz = (double)out->fz_n[w];
+        if (fz < res->min_fz_n) {
+            res->min_fz_n = fz;
+            res->min_fz_wheel = (int)w;
+        }
+        double sl = fabs((double)out->slip_rad[w]) * RAD2DEG;
+        if (sl > res->max_slip_deg) {
+            res->max_slip_deg = sl;
+            res->max_slip_wheel = (int)w;
+        }
+    }
+    res->lifted_mask = (uint16_t)(res->lifted_mask | out->lifted);
+    if (out->lifted)
+        res->lift_off = true;
+}
+
+static void observe_command(ms_dlc_result *res, const ms_steer_cfg *cfg, const ms_steer_output *cmd)
+{
+    for (unsigned side = 0; side < 2; side++) {
+        double d = fabs((double)ms_q29_to_real(cmd->angle_rad[0][side])) * RAD2DEG;
+        if (d > res->max_front_steer_deg[side])
+            res->max_front_steer_deg[side] = d;
+    }
+    for (unsigned a = 0; a < cfg->n_axles; a++) {
+        if (!cfg->axle[a].low_speed_only)
+            continue;
+        for (unsigned side = 0; side < 2; side++) {
+            double d = fabs((double)ms_q29_to_real(cmd->angle_rad[a][side])) * RAD2DEG;
+            if (d > res->max_rear_steer_deg)
+                res->max_rear_steer_deg = d;
+        }
+    }
+    res->core_status |= cmd->status;
+    if (cmd->status & MS_ST_SAFE)
+        res->core_safe_steps++;
+    double ra = (double)cmd->rear_authority / (double)(1 << 29);
+    if (ra < res->min_rear_authority)
+        res->min_rear_authority = ra;
+    if (ra > res->max_rear_authority)
+        res->max_rear_authority = ra;
+}
+
+static ms_q29_t rad_to_q29(double rad)
+{
+    double q = rad * (double)(1 << 29);
+    if (q > 2147483647.0)
+        q = 2147483647.0;
+    if (q < -2147483648.0)
+        q = -2147483648.0;
+    return (ms_q29_t)lrint(q);
+}
+
+static ms_q16_t mps_to_q16(double v)
+{
+    double q = v * 65536.0;
+    if (q > 2147483647.0)
+        q = 2147483647.0;
+    if (q < -2147483648.0)
+        q = -2147483648.0;
+    return (ms_q16_t)lrint(q);
+}
+
+ms_dlc_status ms_dlc_run(const ms_vehicle_params *vp, const ms_dlc_opts *o, const ms_lane_params *lp,
+                         const ms_steer_cfg *cfg, ms_steer_provider provider, void *ctx, ms_trace *trace,
+                         ms_dlc_result *res)
+{
+    init_result(res);
+    if (check_opts(o, res) != MS_DLC_OK)
+        return res->status;
+    ms_lane_check why;
+    if (!ms_lane_params_validate(lp, o->single, &why))
+        return fail(res, MS_DLC_E_PARAMS, ms_lane_param_name(why.param), why.rule);
+    ms_course_status cst = ms_dlc_course(vp, o, &res->course);
+    if (cst != MS_COURSE_OK)
+        return fail(res, MS_DLC_E_COURSE, cst == MS_COURSE_E_TRACK ? "track_m" : "axle x_m",
+                    ms_course_status_text(cst));
+    if (ms_config_validate(cfg, &res->cfg_res) != MS_CFG_OK)
+        return fail(res, MS_DLC_E_CONFIG, res->cfg_res.field, ms_config_error_name(res->cfg_res.code));
+    res->n_axles = vp->n_axles;
+    ms_course_cost_reset(&res->cost);
+
+    /* The model state is large (two models in a union): a local is fine on a
+     * thread's stack (a few kB) and keeps the run reentrant. */
+    ms_model m;
+    ms_vehicle_init_opts ic = { (ms_real)o->dt_s, (ms_real)o->speed_mps, MS_R(0.0), MS_R(0.0), MS_R(0.0) };
+    if (ms_model_init(&m, o->model, vp, &ic, &res->model_err) != MS_VEH_OK)
+        return fail(res, MS_DLC_E_MODEL, res->model_err.field, ms_vehicle_status_name(res->model_err.code));
+
+    const double max_fl_rad = fabs((double)ms_q29_to_real(cfg->axle[0].max_inner_rad));
+    const long n_steps = lrint(o->duration_s / o->dt_s);
+    const long cost_every = lrint(MS_DLC_COST_DT_S / o->dt_s);
+    const long steer_every = lrint((double)o->steer_period_us * 1e-6 / o->dt_s);
+    ms_real steer[MS_MAX_WHEELS] = { 0 };
+    ms_steer_output cmd;
+    memset(&cmd, 0, sizeof cmd);
+    ms_vehicle_out out;
+    memset(&out, 0, sizeof out);
+    double speed_meas = o->speed_mps;   /* speed signal to the core: last model output */
+    double steer_pct = 0.0;
+    bool beyond = false;
+
+    for (long k = 0; k < n_steps; k++) {
+        double t = (double)k * o->dt_s;
+        if (k % steer_every == 0) {
+            double d_deg = o->single ? ms_lanefn_single_deg(lp, t) : ms_lanefn_double_deg(lp, t);
+            uint32_t now_us = (uint32_t)lrint(t * 1e6);
+            ms_steer_input in;
+            memset(&in, 0, sizeof in);
+            in.demand_kind = MS_DEMAND_ANGLE;
+            in.demand = rad_to_q29(d_deg / RAD2DEG);
+            in.demand_time_us = now_us;
+            in.speed_valid = true;
+            in.speed_mps = mps_to_q16(speed_meas);
+            in.speed_time_us = now_us;
+            in.mapping = MS_MAP_ACKERMANN;
+            int rc = provider(ctx, &in, now_us, &cmd);
+            if (rc != 0) {
+                res->provider_rc = rc;
+                fail(res, MS_DLC_E_PROVIDER, "provider", "the steering provider returned an error");
+                break;
+            }
+            for (unsigned a = 0; a < vp->n_axles; a++)
+                for (unsigned side = 0; side < 2; side++)
+                    steer[ms_wheel_index(a, side)] = ms_q29_to_real(cmd.angle_rad[a][side]);
+            observe_command(res, cfg, &cmd);
+        }
+        if (ms_model_step(&m, steer, (ms_real)o->speed_mps, &out, &res->model_err) != MS_VEH_OK) {
+            fail(res, MS_DLC_E_MODEL, res->model_err.field, ms_vehicle_status_name(res->model_err.code));
+            break;
+        }
+        speed_meas = (double)out.speed_mps;
+        steer_pct = max_fl_rad > 0.0 ? 100.0 * (double)out.steer_rad[0] / max_fl_rad : 0.0;
+        observe(res, &out, steer_pct);
+        if (trace)
+            ms_trace_record(trace, &out, steer_pct);
+        res->simulated_s = (double)out.t_s;
+        if ((k + 1) % cost_every == 0) {
+            double cx[MS_COURSE_CORNERS], cy[MS_COURSE_CORNERS];
+            double rear_x = INFINITY;
+            for (int c = 0; c < MS_COURSE_CORNERS; c++) {
+                cx[c] = (double)out.corner_x_m[c];
+                cy[c] = (double)out.corner_y_m[c];
+                if (cx[c] < rear_x)
+                    rear_x = cx[c];
+            }
+            ms_course_cost_add(&res->course, &res->cost, cx, cy);
+            beyond = rear_x >= res->course.end_x_m;
+            if (o->stop_after_course && beyond)
+                break;
+        }
+    }
+    res->cost_mm = res->cost.cost_mm;
+    res->final_y_m = (double)out.y_m;
+    res->final_yaw_deg = (double)out.yaw_rad * RAD2DEG;
+    if (res->status != MS_DLC_OK)
+        return res->status;
+    /* A run that never took the vehicle through the whole course is no pass. */
+    res->passed = beyond && res->cost_mm == 0.0;
+    return MS_DLC_OK;
+}
+
+/* ms_cfg_original with this vehicle's axle positions and tracks and the given
+ * maxima (the same construction as the steady turn's ms_turn_steer_cfg; local
+ * so the lane change builds on its own).  The original configuration is a
+ * four-axle one: other axle counts are refused rather than guessed. */
+static ms_cfg_error dlc_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_mdeg, ms_steer_cfg *cfg,
+                                  ms_cfg_result *cres)
+{
+    *cfg = ms_cfg_original;
+    if (vp->n_axles != cfg->n_axles) {
+        cres->code = MS_CFG_E_AXLE_COUNT;
+        cres->axle = 0;
+        cres->side = 0;
+        cres->field = "n_axles (the lane change's steering configuration is for 4 axles)";
+        return MS_CFG_E_AXLE_COUNT;
+    }
+    for (unsigned a = 0; a < cfg->n_axles; a++) {
+        cfg->axle[a].x_mm = (int32_t)lrint((double)vp->axle[a].x_m * 1000.0);
+        cfg->axle[a].track_mm = (int32_t)lrint((double)vp->axle[a].track_m * 1000.0);
+    }
+    ms_config_from_thesis_mdeg(cfg, thesis_mdeg);
+    return ms_config_validate(cfg, cres);
+}
+
+ms_dlc_status ms_dlc_run_local(const ms_vehicle_params *vp, const ms_dlc_opts *o, const ms_lane_params *lp,
+                               const int32_t *thesis_mdeg, ms_trace *trace, ms_dlc_result *res)
+{
+    ms_steer_cfg cfg;
+    ms_cfg_result cres;
+    if (dlc_steer_cfg(vp, thesis_mdeg ? thesis_mdeg : ms_dlc_default_angles_mdeg, &cfg, &cres) != MS_CFG_OK) {
+        init_result(res);
+        res->cfg_res = cres;
+        return fail(res, MS_DLC_E_CONFIG, cres.field, ms_config_error_name(cres.code));
+    }
+    ms_steer_params par = ms_steer_params_default;
+    par.step_us = o->steer_period_us;
+    ms_steer core;
+    if (ms_steer_init(&core, &cfg, &par) != MS_STEER_OK) {
+        init_result(res);
+        return fail(res, MS_DLC_E_CONFIG, "steer_params", "the steering core refused its parameters");
+    }
+    return ms_dlc_run(vp, o, lp, &cfg, ms_steer_provider_core, &core, trace, res);
+}
