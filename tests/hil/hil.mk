@@ -5,7 +5,8 @@
 # The same script is in TEST_SCRIPTS, so `make test` runs it too.
 # The monitor and smoke programs are in PROGRAMS so `make test` builds them;
 # they only run on a CAN interface (inside test_hil.sh).
-HIL_BINS := $(BUILD)/tests/hil/sockcan_smoke $(BUILD)/tests/hil/busmon
+HIL_BINS := $(BUILD)/tests/hil/sockcan_smoke $(BUILD)/tests/hil/busmon $(BUILD)/tests/hil/dbcdecode \
+  $(BUILD)/tests/hil/mkframe
 PROGRAMS += $(HIL_BINS)
 TEST_SCRIPTS += tests/hil/test_hil.sh
 # The monitor's checks themselves, natively (no CAN needed).
@@ -14,6 +15,10 @@ TESTS += $(BUILD)/tests/hil/test_busmon
 $(BUILD)/tests/hil/sockcan_smoke: $(call obj,tests/hil/sockcan_smoke.c)
 	$(LINK)
 $(BUILD)/tests/hil/busmon: $(call obj,tests/hil/busmon.c tests/hil/busmon_check.c) $(LIBCORE)
+	$(LINK)
+$(BUILD)/tests/hil/dbcdecode: $(call obj,tests/hil/dbcdecode.c)
+	$(LINK)
+$(BUILD)/tests/hil/mkframe: $(call obj,tests/hil/mkframe.c) $(LIBCORE)
 	$(LINK)
 $(BUILD)/tests/hil/test_busmon: $(call obj,tests/hil/test_busmon.c tests/hil/busmon_check.c) $(LIBCORE)
 	$(LINK)
