@@ -25,4 +25,12 @@ int ms_tire_param_set(ms_tire_params *tp, const char *key, double value);
 /* Read one coefficient by its .tir key; -1 when unknown. */
 int ms_tire_param_get(const ms_tire_params *tp, const char *key, double *value);
 
+/* Number of coefficients the model reads from a .tir file, and the i-th key. */
+size_t ms_tire_param_count(void);
+const char *ms_tire_param_name(size_t i);
+
+/* Read a whole text file (<= 4 MiB, no NUL bytes) into a malloc'd, NUL-terminated
+ * buffer the caller frees; NULL with a message in err on failure. */
+char *ms_read_text_file(const char *path, char *err, size_t errlen);
+
 #endif

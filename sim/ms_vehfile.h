@@ -10,6 +10,7 @@
 #define MS_VEHFILE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "ms_vehicle.h"
 
@@ -28,6 +29,12 @@ int ms_vehicle_param_set(ms_vehicle_params *p, const char *key, double value);
 
 /* Read one parameter by its file key into *value; -1 when unknown. */
 int ms_vehicle_param_get(const ms_vehicle_params *p, const char *key, double *value);
+
+/* Number of vehicle keys for n_axles axles (n_axles, [vehicle] keys, axleN.* keys). */
+size_t ms_vehicle_param_count(uint8_t n_axles);
+
+/* The i-th vehicle key into buf ("mass_kg", "axle2.x_m"); -1 when i is out of range. */
+int ms_vehicle_param_name(uint8_t n_axles, size_t i, char *buf, size_t len);
 
 /* Write *p as a vehicle file whose [tire] section references tire_file (may be
  * NULL: no [tire] section); temp file + rename.  Returns 0 or -1 with err. */

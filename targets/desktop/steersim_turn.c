@@ -1,9 +1,279 @@
-/* PLACEHOLDER until issue 3 lands: owned by the vehicle-model work. */
+/* steersim turn - the low-speed steady turn of METHOD.md section 3.
+ *
+ * Runs the in-process steering core (linear mapping, demand = cubic STEP to
+ * full lock over the ramp) on the nonlinear or the bicycle model and prints
+ * the turn's figures as key=value lines and a table.
+ */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ms_tirfile.h"
+#include "ms_turn.h"
+#include "ms_vehfile.h"
 #include "steersim.h"
+
+static void turn_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: steersim turn [options]\n"
+            "Low-speed steady turn (METHOD.md section 3) on the built-in reference 8x8\n"
+            "unless --vehicle is given.\n"
+            "options:\n"
+            "  --angles L1,..,Ln,R1,..,Rn  maximum angles, deg, thesis signs (left turn);\n"
+            "                        2 per axle; default: the original configuration\n"
+            "                        -27,-13.7,13.7,27,-23,-8.39,8.39,23\n"
+            "  --speed KMH           target speed, km/h (default 10; allowed 1.8..162)\n"
+            "  --model NAME          nonlinear (default) or bicycle\n"
+            "  --vehicle FILE        vehicle file (data/ref8x8.veh is the built-in one)\n"
+            "  --tire FILE           PAC2002 .tir file (overrides the vehicle file's)\n"
+            "  --duration S          simulated time, s (default 50)\n"
+            "  --window S            analysis window start, s (default 25)\n"
+            "  --ramp S              steering ramp duration, s (default 10)\n"
+            "  --dt S                model step, s (default %g; allowed 1e-5..0.02)\n"
+            "  --steer-period-ms MS  steering core period, ms (default 10)\n"
+            "  --csv FILE            write the time series (CSV, units in the header)\n"
+            "  --csv-interval S      CSV sample interval, s (default 0.05)\n"
+            "  --allow-unsteady      print the figures even when the window is not steady\n"
+            "  --help                this text\n"
+            "output: key=value lines (radius_mm, radius_lsq_mm, radius_cog_mm, max_slip_deg,\n"
+            "max_slip_wheel, lat_acc_cog_g, lat_acc_body_g, roll_deg, yaw_rate_dps, min_fz_n,\n"
+            "steady, ...) and a table.  Exit 0 ok, 2 usage error, 1 run error, 3 not steady.\n",
+            MS_TURN_DEFAULT_DT_S);
+}
+
+static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (!s[0] || *end || errno == ERANGE || !isfinite(v) || v < lo || v > hi) {
+        fprintf(stderr, "steersim turn: %s = '%s' is invalid (allowed: a number in %g..%g)\n", opt, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static const char *wheel_label(int i, char *buf, size_t n)
+{
+    if (i < 0 || i >= MS_MAX_WHEELS)
+        return "-";
+    snprintf(buf, n, "%c%c", (i % 2) ? 'R' : 'L', (char)('1' + i / 2));
+    return buf;
+}
+
 int steersim_turn_main(int argc, char **argv)
 {
-    (void)argc; (void)argv;
-    fprintf(stderr, "steersim turn: not implemented yet\n");
-    return 2;
+    ms_turn_opts o;
+    ms_turn_opts_default(&o);
+    ms_vehicle_params vp = ms_vehicle_ref8x8;
+    const char *angles = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL;
+    double csv_interval = 0.05, v;
+    int allow_unsteady = 0;
+    char err[1024];
+
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            turn_usage(stdout);
+            return 0;
+        }
+        if (!strcmp(a, "--allow-unsteady")) {
+            allow_unsteady = 1;
+            continue;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "steersim turn: unknown option or missing value: '%s' (see --help)\n", a);
+            return 2;
+        }
+        const char *val = argv[++i];
+        if (!strcmp(a, "--angles")) {
+            angles = val;
+        } else if (!strcmp(a, "--speed")) {
+            if (parse_num(a, val, 1.8, 162.0, &v))
+                return 2;
+            o.speed_mps = v / 3.6;
+        } else if (!strcmp(a, "--model")) {
+            if (!strcmp(val, "nonlinear"))
+                o.model = MS_MODEL_NONLINEAR;
+            else if (!strcmp(val, "bicycle"))
+                o.model = MS_MODEL_BICYCLE;
+            else {
+                fprintf(stderr, "steersim turn: --model = '%s' is invalid (allowed: nonlinear, bicycle)\n", val);
+                return 2;
+            }
+        } else if (!strcmp(a, "--vehicle")) {
+            vehfile = val;
+        } else if (!strcmp(a, "--tire")) {
+            tirfile = val;
+        } else if (!strcmp(a, "--duration")) {
+            if (parse_num(a, val, 1.0, 3600.0, &o.duration_s))
+                return 2;
+        } else if (!strcmp(a, "--window")) {
+            if (parse_num(a, val, 0.0, 3600.0, &o.window_start_s))
+                return 2;
+        } else if (!strcmp(a, "--ramp")) {
+            if (parse_num(a, val, 0.0, 3600.0, &o.ramp_s))
+                return 2;
+        } else if (!strcmp(a, "--dt")) {
+            if (parse_num(a, val, 1e-5, 0.02, &o.dt_s))
+                return 2;
+        } else if (!strcmp(a, "--steer-period-ms")) {
+            if (parse_num(a, val, 0.001, 1000.0, &v))
+                return 2;
+            o.steer_period_us = (uint32_t)lround(v * 1000.0);
+        } else if (!strcmp(a, "--csv")) {
+            csv = val;
+        } else if (!strcmp(a, "--csv-interval")) {
+            if (parse_num(a, val, 0.0, 3600.0, &csv_interval))
+                return 2;
+        } else {
+            fprintf(stderr, "steersim turn: unknown option '%s' (see --help)\n", a);
+            return 2;
+        }
+    }
+    if (o.window_start_s > o.duration_s - 1.0) {
+        fprintf(stderr, "steersim turn: --window = %g is invalid (allowed: 0..duration - 1 = %g)\n",
+                o.window_start_s, o.duration_s - 1.0);
+        return 2;
+    }
+    if (o.ramp_s > o.duration_s) {
+        fprintf(stderr, "steersim turn: --ramp = %g is invalid (allowed: 0..duration = %g)\n", o.ramp_s,
+                o.duration_s);
+        return 2;
+    }
+    if (vehfile && ms_vehfile_load(vehfile, &vp, err, sizeof err) != 0) {
+        fprintf(stderr, "steersim turn: --vehicle: %s\n", err);
+        return 2;
+    }
+    if (tirfile) {
+        if (ms_tirfile_load(tirfile, &vp.tire, err, sizeof err) != 0) {
+            fprintf(stderr, "steersim turn: --tire: %s\n", err);
+            return 2;
+        }
+        ms_vehicle_error ve;
+        if (ms_vehicle_check(&vp, &ve) != MS_VEH_OK) {
+            fprintf(stderr, "steersim turn: vehicle with this tire: %s: %s\n", ve.field ? ve.field : "?",
+                    ms_vehicle_status_name(ve.code));
+            return 2;
+        }
+    }
+
+    const unsigned nw = 2u * vp.n_axles;
+    int32_t mdeg[MS_MAX_WHEELS];
+    if (angles) {
+        const char *s = angles;
+        unsigned n = 0;
+        while (*s) {
+            char *end = NULL;
+            errno = 0;
+            double d = strtod(s, &end);
+            if (end == s || errno == ERANGE || !isfinite(d) || fabs(d) > 60.0 || n >= nw ||
+                (*end && *end != ',')) {
+                fprintf(stderr, "steersim turn: --angles = '%s' is invalid (allowed: %u comma-separated "
+                        "angles in deg, |angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
+                return 2;
+            }
+            mdeg[n++] = (int32_t)lround(d * 1000.0);
+            s = *end ? end + 1 : end;
+        }
+        if (n != nw) {
+            fprintf(stderr, "steersim turn: --angles has %u values, the vehicle needs %u (L1..L%u,R1..R%u)\n",
+                    n, nw, nw / 2, nw / 2);
+            return 2;
+        }
+    } else {
+        if (vp.n_axles != 4) {
+            fprintf(stderr, "steersim turn: the vehicle has %u axles: give --angles (%u values)\n",
+                    (unsigned)vp.n_axles, nw);
+            return 2;
+        }
+        static const int32_t orig[8] = { -27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000 };
+        memcpy(mdeg, orig, sizeof orig);
+    }
+
+    ms_trace tr;
+    ms_trace_sample *buf = NULL;
+    if (csv) {
+        size_t cap = (size_t)(o.duration_s / (csv_interval > o.dt_s ? csv_interval : o.dt_s)) + 4;
+        buf = malloc(cap * sizeof *buf);
+        if (!buf) {
+            fprintf(stderr, "steersim turn: out of memory for %zu trace samples\n", cap);
+            return 1;
+        }
+        ms_trace_init(&tr, buf, cap, csv_interval, vp.n_axles);
+    }
+    ms_turn_result r;
+    ms_steer_cfg cfg;
+    ms_cfg_result cres;
+    if (ms_turn_steer_cfg(&vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
+        fprintf(stderr, "steersim turn: --angles: %s (%s)\n", ms_config_error_name(cres.code),
+                cres.field ? cres.field : "?");
+        free(buf);
+        return 2;
+    }
+    ms_turn_status st = ms_turn_run_local(&vp, &o, mdeg, csv ? &tr : NULL, &r);
+    if (st != MS_TURN_OK) {
+        fprintf(stderr, "steersim turn: %s: %s%s%s\n", ms_turn_status_name(st), r.field ? r.field : "?",
+                st == MS_TURN_E_MODEL ? ": " : "",
+                st == MS_TURN_E_MODEL ? ms_vehicle_status_name(r.model_err.code) : "");
+        free(buf);
+        return st == MS_TURN_E_OPTS ? 2 : 1;
+    }
+    if (csv) {
+        if (ms_trace_write_csv(&tr, csv, err, sizeof err) != 0) {
+            fprintf(stderr, "steersim turn: --csv: %s\n", err);
+            free(buf);
+            return 1;
+        }
+        if (tr.dropped)
+            fprintf(stderr, "steersim turn: warning: %zu trace samples did not fit\n", tr.dropped);
+        fprintf(stderr, "steersim turn: wrote %zu samples to %s\n", tr.n, csv);
+    }
+    free(buf);
+
+    char wl[16];
+    printf("model=%s\n", ms_model_kind_name(o.model));
+    printf("speed_kmh=%.3f\n", o.speed_mps * 3.6);
+    printf("dt_s=%g\n", o.dt_s);
+    printf("steady=%d\n", r.steady ? 1 : 0);
+    if (!r.steady) {
+        printf("not_steady=%s%s%s%s%s\n", (r.not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
+               (r.not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",
+               (r.not_steady & MS_TURN_NS_SLIP_DRIFT) ? "slip_drift," : "",
+               (r.not_steady & MS_TURN_NS_LIFTOFF) ? "wheel_lift_off," : "",
+               (r.not_steady & MS_TURN_NS_NO_CIRCLE) ? "not_a_circle," : "");
+        printf("radius_half1_mm=%.3f\nradius_half2_mm=%.3f\nmax_speed_dev_mps=%.4f\n", r.radius_half1_mm,
+               r.radius_half2_mm, r.max_speed_dev_mps);
+        if (!allow_unsteady) {
+            fprintf(stderr, "steersim turn: the analysis window is not steady: figures withheld "
+                    "(--allow-unsteady prints them anyway)\n");
+            return 3;
+        }
+    }
+    printf("radius_mm=%.3f\n", r.radius_mm);
+    printf("radius_lsq_mm=%.3f\n", r.radius_lsq_mm);
+    printf("radius_cog_mm=%.3f\n", r.radius_cog_mm);
+    printf("max_slip_deg=%.4f\n", r.max_slip_deg);
+    printf("max_slip_wheel=%s\n", wheel_label(r.max_slip_wheel, wl, sizeof wl));
+    printf("lat_acc_cog_g=%.4f\n", r.lat_acc_cog_g);
+    printf("lat_acc_body_g=%.4f\n", r.lat_acc_body_g);
+    printf("roll_deg=%.4f\n", r.roll_deg);
+    printf("yaw_rate_dps=%.4f\n", r.yaw_rate_dps);
+    printf("min_fz_n=%.1f\n", r.min_fz_n);
+    printf("\n%-34s %14s\n", "steady turn", "value");
+    printf("%-34s %14.1f\n", "curb-to-curb radius, 3-point (mm)", r.radius_mm);
+    printf("%-34s %14.1f\n", "curb-to-curb radius, LSQ (mm)", r.radius_lsq_mm);
+    printf("%-34s %14.1f\n", "CoG path radius (mm)", r.radius_cog_mm);
+    printf("%-34s %14.3f\n", "max |slip| (deg)", r.max_slip_deg);
+    printf("%-34s %14s\n", "  at wheel", wheel_label(r.max_slip_wheel, wl, sizeof wl));
+    printf("%-34s %14.4f\n", "lat. acc. at CoG (g)", r.lat_acc_cog_g);
+    printf("%-34s %14.4f\n", "lat. acc. body-fixed (g)", r.lat_acc_body_g);
+    printf("%-34s %14.3f\n", "roll (deg)", r.roll_deg);
+    printf("%-34s %14.3f\n", "yaw rate (deg/s)", r.yaw_rate_dps);
+    printf("%-34s %14.0f\n", "min tire load (N)", r.min_fz_n);
+    return r.steady ? 0 : 3;
 }

@@ -1,0 +1,357 @@
+/* ms_vehfile.c - vehicle parameter files, see ms_vehfile.h. */
+#include "ms_vehfile.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <unistd.h>
+
+#include "ms_tirfile.h"
+
+typedef struct {
+    const char *key;
+    size_t off;
+} veh_key;
+
+#define V(field) { #field, offsetof(ms_vehicle_params, field) }
+static const veh_key veh_keys[] = {
+    V(mass_kg), V(cog_height_m), V(yaw_inertia_kgm2), V(roll_inertia_kgm2),
+    V(roll_stiffness_nm_per_rad), V(roll_damping_nms_per_rad), V(wheel_inertia_kgm2),
+    V(drive_torque_max_nm), V(brake_torque_max_nm), V(drag_area_m2), V(air_density_kg_per_m3),
+    V(body_front_m), V(body_rear_m), V(body_width_m), V(speed_kp_per_mps), V(speed_ki_per_m),
+};
+#undef V
+#define A(field) { #field, offsetof(ms_axle_params, field) }
+static const veh_key axle_keys[] = {
+    A(x_m), A(track_m), A(unsprung_mass_kg), A(spring_rate_n_per_m), A(roll_stiffness_share),
+    A(roll_centre_height_m), A(drive_share),
+};
+#undef A
+#define N_VEH (sizeof veh_keys / sizeof veh_keys[0])
+#define N_AXK (sizeof axle_keys / sizeof axle_keys[0])
+
+static int find(const veh_key *t, size_t n, const char *key)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(t[i].key, key))
+            return (int)i;
+    return -1;
+}
+
+/* Resolve a "key", "axleN.key" or "tire.KEY" name to the scalar it names. */
+static ms_real *resolve(ms_vehicle_params *p, const char *key)
+{
+    int i = find(veh_keys, N_VEH, key);
+    if (i >= 0)
+        return (ms_real *)(void *)((char *)p + veh_keys[i].off);
+    if (!strncmp(key, "axle", 4) && key[4] >= '1' && key[4] <= '0' + MS_MAX_AXLES && key[5] == '.') {
+        int j = find(axle_keys, N_AXK, key + 6);
+        if (j < 0)
+            return NULL;
+        return (ms_real *)(void *)((char *)&p->axle[key[4] - '1'] + axle_keys[j].off);
+    }
+    return NULL;
+}
+
+int ms_vehicle_param_set(ms_vehicle_params *p, const char *key, double value)
+{
+    if (!strcmp(key, "n_axles")) {
+        if (!(value >= 1.0 && value <= (double)MS_MAX_AXLES) || value != (double)(int)value)
+            return -1;
+        p->n_axles = (uint8_t)value;
+        return 0;
+    }
+    if (!strncmp(key, "tire.", 5))
+        return ms_tire_param_set(&p->tire, key + 5, value);
+    ms_real *f = resolve(p, key);
+    if (!f)
+        return -1;
+    *f = (ms_real)value;
+    return 0;
+}
+
+int ms_vehicle_param_get(const ms_vehicle_params *p, const char *key, double *value)
+{
+    if (!strcmp(key, "n_axles")) {
+        *value = p->n_axles;
+        return 0;
+    }
+    if (!strncmp(key, "tire.", 5))
+        return ms_tire_param_get(&p->tire, key + 5, value);
+    ms_vehicle_params tmp = *p;
+    ms_real *f = resolve(&tmp, key);
+    if (!f)
+        return -1;
+    *value = (double)*f;
+    return 0;
+}
+
+size_t ms_vehicle_param_count(uint8_t n_axles)
+{
+    unsigned n = n_axles <= MS_MAX_AXLES ? n_axles : MS_MAX_AXLES;
+    return 1 + N_VEH + n * N_AXK;
+}
+
+int ms_vehicle_param_name(uint8_t n_axles, size_t i, char *buf, size_t len)
+{
+    if (i == 0)
+        return snprintf(buf, len, "n_axles") < (int)len ? 0 : -1;
+    i--;
+    if (i < N_VEH)
+        return snprintf(buf, len, "%s", veh_keys[i].key) < (int)len ? 0 : -1;
+    i -= N_VEH;
+    if (i / N_AXK >= n_axles)
+        return -1;
+    return snprintf(buf, len, "axle%u.%s", (unsigned)(i / N_AXK + 1), axle_keys[i % N_AXK].key) < (int)len ? 0 : -1;
+}
+
+static char *trim(char *s)
+{
+    while (*s && isspace((unsigned char)*s))
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
+                     ms_vehicle_params *p, char *err, size_t errlen)
+{
+    ms_vehicle_params v = *p;
+    unsigned char seen_veh[N_VEH + 1];
+    unsigned char seen_ax[MS_MAX_AXLES][N_AXK];
+    unsigned char seen_sec[MS_MAX_AXLES + 2];
+    memset(seen_veh, 0, sizeof seen_veh);
+    memset(seen_ax, 0, sizeof seen_ax);
+    memset(seen_sec, 0, sizeof seen_sec);
+    int sec = -1;           /* -1 none, 0 vehicle, 1..6 axleN, 7 tire */
+    int n_axles = -1;
+    char tire_file[1024] = "";
+    unsigned lineno = 0;
+    char line[1024];
+    const char *q = text;
+    while (*q) {
+        const char *nl = strchr(q, '\n');
+        size_t len = nl ? (size_t)(nl - q) : strlen(q);
+        lineno++;
+        if (len >= sizeof line) {
+            snprintf(err, errlen, "%s:%u: line too long", name, lineno);
+            return -1;
+        }
+        memcpy(line, q, len);
+        line[len] = '\0';
+        q = nl ? nl + 1 : q + len;
+        char *c = strpbrk(line, "#;");
+        if (c)
+            *c = '\0';
+        char *s = trim(line);
+        if (!*s)
+            continue;
+        if (s[0] == '[') {
+            char *e = strchr(s, ']');
+            if (!e || *trim(e + 1)) {
+                snprintf(err, errlen, "%s:%u: bad section header '%s'", name, lineno, s);
+                return -1;
+            }
+            *e = '\0';
+            char *sn = trim(s + 1);
+            if (!strcmp(sn, "vehicle"))
+                sec = 0;
+            else if (!strcmp(sn, "tire"))
+                sec = MS_MAX_AXLES + 1;
+            else if (!strncmp(sn, "axle", 4) && sn[4] >= '1' && sn[4] <= '0' + MS_MAX_AXLES && !sn[5])
+                sec = sn[4] - '0';
+            else {
+                snprintf(err, errlen, "%s:%u: unknown section [%s] (allowed: vehicle, axle1..axle%d, tire)",
+                         name, lineno, sn, MS_MAX_AXLES);
+                return -1;
+            }
+            if (seen_sec[sec]) {
+                snprintf(err, errlen, "%s:%u: section [%s] given twice", name, lineno, sn);
+                return -1;
+            }
+            seen_sec[sec] = 1;
+            continue;
+        }
+        char *eq = strchr(s, '=');
+        if (!eq) {
+            snprintf(err, errlen, "%s:%u: expected 'key = value', got '%s'", name, lineno, s);
+            return -1;
+        }
+        *eq = '\0';
+        char *key = trim(s), *val = trim(eq + 1);
+        if (sec < 0) {
+            snprintf(err, errlen, "%s:%u: key '%s' before any [section]", name, lineno, key);
+            return -1;
+        }
+        if (sec == MS_MAX_AXLES + 1) {
+            if (strcmp(key, "file")) {
+                snprintf(err, errlen, "%s:%u: unknown key '%s' in [tire] (allowed: file)", name, lineno, key);
+                return -1;
+            }
+            if (!*val || strlen(val) >= sizeof tire_file) {
+                snprintf(err, errlen, "%s:%u: [tire] file: bad file name", name, lineno);
+                return -1;
+            }
+            snprintf(tire_file, sizeof tire_file, "%s", val);
+            continue;
+        }
+        char *end = NULL;
+        errno = 0;
+        double d = strtod(val, &end);
+        if (end == val || *trim(end) || errno == ERANGE) {
+            snprintf(err, errlen, "%s:%u: %s = '%s' is not a number", name, lineno, key, val);
+            return -1;
+        }
+        if (sec == 0) {
+            if (!strcmp(key, "n_axles")) {
+                if (!(d >= 2.0 && d <= (double)MS_MAX_AXLES) || d != (double)(int)d) {
+                    snprintf(err, errlen, "%s:%u: n_axles = %s (allowed: integer 2..%d)", name, lineno, val,
+                             MS_MAX_AXLES);
+                    return -1;
+                }
+                if (seen_veh[N_VEH]) {
+                    snprintf(err, errlen, "%s:%u: n_axles given twice", name, lineno);
+                    return -1;
+                }
+                seen_veh[N_VEH] = 1;
+                n_axles = (int)d;
+                v.n_axles = (uint8_t)n_axles;
+                continue;
+            }
+            int i = find(veh_keys, N_VEH, key);
+            if (i < 0) {
+                snprintf(err, errlen, "%s:%u: unknown key '%s' in [vehicle]", name, lineno, key);
+                return -1;
+            }
+            if (seen_veh[i]) {
+                snprintf(err, errlen, "%s:%u: %s given twice", name, lineno, key);
+                return -1;
+            }
+            seen_veh[i] = 1;
+            *(ms_real *)(void *)((char *)&v + veh_keys[i].off) = (ms_real)d;
+        } else {
+            int i = find(axle_keys, N_AXK, key);
+            if (i < 0) {
+                snprintf(err, errlen, "%s:%u: unknown key '%s' in [axle%d]", name, lineno, key, sec);
+                return -1;
+            }
+            if (seen_ax[sec - 1][i]) {
+                snprintf(err, errlen, "%s:%u: axle%d.%s given twice", name, lineno, sec, key);
+                return -1;
+            }
+            seen_ax[sec - 1][i] = 1;
+            *(ms_real *)(void *)((char *)&v.axle[sec - 1] + axle_keys[i].off) = (ms_real)d;
+        }
+    }
+    if (n_axles < 0) {
+        snprintf(err, errlen, "%s: missing key n_axles in [vehicle]", name);
+        return -1;
+    }
+    for (size_t i = 0; i < N_VEH; i++) {
+        if (!seen_veh[i]) {
+            snprintf(err, errlen, "%s: missing key %s in [vehicle]", name, veh_keys[i].key);
+            return -1;
+        }
+    }
+    for (int a = 0; a < MS_MAX_AXLES; a++) {
+        if (a >= n_axles) {
+            if (seen_sec[a + 1]) {
+                snprintf(err, errlen, "%s: section [axle%d] but n_axles = %d", name, a + 1, n_axles);
+                return -1;
+            }
+            continue;
+        }
+        for (size_t i = 0; i < N_AXK; i++) {
+            if (!seen_ax[a][i]) {
+                snprintf(err, errlen, "%s: missing key %s in [axle%d]", name, axle_keys[i].key, a + 1);
+                return -1;
+            }
+        }
+    }
+    if (tire_file[0]) {
+        char path[2048];
+        if (tire_file[0] == '/' || !base_dir || !*base_dir)
+            snprintf(path, sizeof path, "%s", tire_file);
+        else
+            snprintf(path, sizeof path, "%s/%s", base_dir, tire_file);
+        if (ms_tirfile_load(path, &v.tire, err, errlen) != 0)
+            return -1;
+    }
+    ms_vehicle_error ve;
+    if (ms_vehicle_check(&v, &ve) != MS_VEH_OK) {
+        double val = 0.0;
+        if (ve.code == MS_VEH_E_TIRE) {
+            snprintf(err, errlen, "%s: tire parameter %s out of range", name, ve.field ? ve.field : "?");
+        } else if (ve.field && ms_vehicle_param_get(&v, ve.field, &val) == 0) {
+            snprintf(err, errlen, "%s: %s = %g is out of range (%s)", name, ve.field, val,
+                     ms_vehicle_status_name(ve.code));
+        } else {
+            snprintf(err, errlen, "%s: %s: %s", name, ve.field ? ve.field : "?", ms_vehicle_status_name(ve.code));
+        }
+        return -1;
+    }
+    *p = v;
+    return 0;
+}
+
+int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t errlen)
+{
+    char *text = ms_read_text_file(path, err, errlen);
+    if (!text)
+        return -1;
+    char dir[2048];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = '\0';
+    else
+        snprintf(dir, sizeof dir, ".");
+    int rc = ms_vehfile_parse(text, path, dir, p, err, errlen);
+    free(text);
+    return rc;
+}
+
+int ms_vehfile_write(const char *path, const ms_vehicle_params *p, const char *tire_file,
+                     char *err, size_t errlen)
+{
+    char tmp[4096];
+    int nt = snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    if (nt < 0 || (size_t)nt >= sizeof tmp) {
+        snprintf(err, errlen, "%s: path too long", path);
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot create: %s", tmp, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "# multisteer vehicle file (keys: docs/model.md)\n[vehicle]\nn_axles = %u\n", (unsigned)p->n_axles);
+    for (size_t i = 0; i < N_VEH; i++)
+        fprintf(f, "%s = %.17g\n", veh_keys[i].key,
+                (double)*(const ms_real *)(const void *)((const char *)p + veh_keys[i].off));
+    for (unsigned a = 0; a < p->n_axles && a < MS_MAX_AXLES; a++) {
+        fprintf(f, "\n[axle%u]\n", a + 1);
+        for (size_t i = 0; i < N_AXK; i++)
+            fprintf(f, "%s = %.17g\n", axle_keys[i].key,
+                    (double)*(const ms_real *)(const void *)((const char *)&p->axle[a] + axle_keys[i].off));
+    }
+    if (tire_file)
+        fprintf(f, "\n[tire]\nfile = %s\n", tire_file);
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        remove(tmp);
+        snprintf(err, errlen, "%s: write failed", tmp);
+        return -1;
+    }
+    if (rename(tmp, path) != 0) {
+        snprintf(err, errlen, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
+        remove(tmp);
+        return -1;
+    }
+    return 0;
+}
