@@ -16,3 +16,13 @@ $(BUILD)/tests/can/test_proto: $(call obj,tests/can/test_proto.c) $(LIBCORE)
 	$(LINK)
 $(BUILD)/tests/can/test_dbc: $(call obj,tests/can/test_dbc.c tools/ms_dbc.c) $(LIBCORE)
 	$(LINK)
+
+# The in-memory bus HAL (hal/mem) and the node logic over it.
+TESTS += $(BUILD)/tests/can/test_mem
+TESTS_M32 += $(BUILD)/tests/can/test_mem
+$(BUILD)/tests/can/test_mem: $(call obj,tests/can/test_mem.c hal/mem/ms_hal_mem.c) $(LIBCORE)
+	$(LINK)
+TESTS += $(BUILD)/tests/can/test_node
+TESTS_M32 += $(BUILD)/tests/can/test_node
+$(BUILD)/tests/can/test_node: $(call obj,tests/can/test_node.c hal/mem/ms_hal_mem.c) $(LIBCORE)
+	$(LINK)
