@@ -423,12 +423,17 @@ static void usage(FILE *o)
         "  --if IFNAME          CAN interface (default vcan0)\n"
         "  --mode M             lockstep (default; steerd --trigger rx), realtime, local\n"
         "  --wait-ms N          lockstep: answer timeout per step, 1..60000 (default 2000)\n"
-        "  --angles L1,..,Rn    maximum angles, thesis-sign millidegrees (as steersim)\n"
-        "  --speed-kmh V        target speed (turn default 10, lane change 80)\n"
-        "  --duration-s T       simulated time (turn 50, lane change 20)\n"
-        "  --window-start-s T   turn: start of the measurement window (default 25)\n"
-        "  --ramp-s T           turn: steering ramp time (default 10)\n"
+        "maneuver options (as steersim's):\n"
+        "  --angles L1,..,Rn    maximum wheel angles, deg, thesis signs (default as steersim;\n"
+        "                       give steerd the same configuration)\n"
+        "  --speed KMH          target speed (turn default 10, lane change 80)\n"
+        "  --duration S         simulated time (turn 50, lane change 20)\n"
+        "  --window S           turn: analysis window start (default 25)\n"
+        "  --allow-unsteady     turn: print the figures even when the window is not steady\n"
+        "  --ramp S             turn: steering ramp time (default 10)\n"
         "  --params a1,..,d2    lane change: eq. 5.1 parameters (default: steersim's)\n"
+        "  --start M            lane change: course start ahead of the initial CoG (default 42)\n"
+        "  --dt S               model step\n"
         "faults (on the demand frames; --fault-speed also on the speed frames):\n"
         "  --drop-share P       drop a share P of the frames, 0..1\n"
         "  --corrupt-share P    send a share P with a corrupted CRC\n"
@@ -491,6 +496,8 @@ int main(int argc, char **argv)
     const char *ifname = "vcan0";
     double speed_kmh = is_turn ? 10.0 : MS_DLC_SPEED_KMH, duration = -1, wstart = -1, ramp = -1;
     int32_t angles[2 * MS_MAX_AXLES];
+    double start_m = -1, dt = -1;
+    bool allow_unsteady = false;
     int n_angles = 0;
     double lane[MS_LANE_N_PARAMS];
     int n_lane = 0;
@@ -499,6 +506,7 @@ int main(int argc, char **argv)
         const char *a = argv[i];
         if (!strcmp(a, "--help")) { usage(stdout); return 0; }
         if (!strcmp(a, "--fault-speed")) { p.flt.speed_too = true; continue; }
+        if (!strcmp(a, "--allow-unsteady")) { allow_unsteady = true; continue; }
         if (i + 1 >= argc) { fprintf(stderr, "steerplant: %s needs a value\n", a); return 2; }
         const char *v = argv[++i];
         double x;
@@ -514,19 +522,28 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--angles")) {
             double t[2 * MS_MAX_AXLES + 1];
             n_angles = parse_list(v, t, 2 * MS_MAX_AXLES);
-            if (n_angles < 4) return bad_value(a, v, "2*n_axles comma-separated millidegrees");
-            for (int k = 0; k < n_angles; k++) angles[k] = (int32_t)lround(t[k]);
+            if (n_angles < 4 || n_angles % 2) return bad_value(a, v, "2*n_axles comma-separated degrees, L1..Ln,R1..Rn");
+            for (int k = 0; k < n_angles; k++) {
+                if (fabs(t[k]) > 89.0) return bad_value(a, v, "angles within -89 .. 89 deg");
+                angles[k] = (int32_t)lrint(t[k] * 1000.0);
+            }
         } else if (!strcmp(a, "--params")) {
             n_lane = parse_list(v, lane, MS_LANE_N_PARAMS);
-            if (n_lane != MS_LANE_N_PARAMS) return bad_value(a, v, "8 comma-separated numbers a1,b1,c1,d1,a2,b2,c2,d2");
-        } else if (!strcmp(a, "--speed-kmh")) {
-            if (!parse_double(v, 2, 150, &speed_kmh)) return bad_value(a, v, "2..150");
-        } else if (!strcmp(a, "--duration-s")) {
-            if (!parse_double(v, 0.1, 3600, &duration)) return bad_value(a, v, "0.1..3600");
-        } else if (!strcmp(a, "--window-start-s")) {
-            if (!parse_double(v, 0, 3600, &wstart)) return bad_value(a, v, "0..3600");
-        } else if (!strcmp(a, "--ramp-s")) {
-            if (!parse_double(v, 0, 3600, &ramp)) return bad_value(a, v, "0..3600");
+            if (n_lane != MS_LANE_N_PARAMS && !(is_slc && n_lane == 4))
+                return bad_value(a, v, "8 comma-separated numbers a1,b1,c1,d1,a2,b2,c2,d2 (slc: 4)");
+            for (int k = n_lane; k < MS_LANE_N_PARAMS; k++) lane[k] = 0;
+        } else if (!strcmp(a, "--speed")) {
+            if (!parse_double(v, 1.8, 120, &speed_kmh)) return bad_value(a, v, "1.8 .. 120 km/h");
+        } else if (!strcmp(a, "--duration")) {
+            if (!parse_double(v, 1e-3, 600, &duration)) return bad_value(a, v, "0.001 .. 600 s");
+        } else if (!strcmp(a, "--window")) {
+            if (!parse_double(v, 0, 600, &wstart)) return bad_value(a, v, "0 .. 600 s");
+        } else if (!strcmp(a, "--ramp")) {
+            if (!parse_double(v, 0, 600, &ramp)) return bad_value(a, v, "0 .. 600 s");
+        } else if (!strcmp(a, "--start")) {
+            if (!parse_double(v, 0, 1000, &start_m)) return bad_value(a, v, "0 .. 1000 m");
+        } else if (!strcmp(a, "--dt")) {
+            if (!parse_double(v, 1e-5, 0.01, &dt)) return bad_value(a, v, "1e-5 .. 0.01 s");
         } else if (!strcmp(a, "--drop-share")) {
             if (!parse_double(v, 0, 1, &p.flt.drop_share)) return bad_value(a, v, "0..1");
         } else if (!strcmp(a, "--corrupt-share")) {
@@ -607,15 +624,17 @@ int main(int argc, char **argv)
         if (duration > 0) o.duration_s = duration;
         if (wstart >= 0) o.window_start_s = wstart;
         if (ramp >= 0) o.ramp_s = ramp;
+        if (dt > 0) o.dt_s = dt;
         p.period_us = o.steer_period_us;
         ms_turn_result res;
         ms_turn_status st = ms_turn_run(vp, &o, plant_provider, &p, NULL, &res);
-        if (st != MS_TURN_OK && st != MS_TURN_E_PROVIDER) {
+        if (st == MS_TURN_E_OPTS) {
             fprintf(stderr, "steerplant turn: %s (%s)\n", ms_turn_status_name(st), res.field ? res.field : "-");
             rc = 2;
         } else {
-            if (st == MS_TURN_OK) plant_print_turn(stdout, &o, &res);
-            rc = st == MS_TURN_OK ? 0 : 1;
+            if (st != MS_TURN_OK)
+                fprintf(stderr, "steerplant turn: %s (%s)\n", ms_turn_status_name(st), res.field ? res.field : "-");
+            rc = st == MS_TURN_OK ? plant_print_turn(stdout, &o, &res, allow_unsteady) : 1;
         }
     } else {
         ms_dlc_opts o;
@@ -623,18 +642,28 @@ int main(int argc, char **argv)
         o.single = is_slc;
         o.speed_mps = speed_kmh / 3.6;
         if (duration > 0) o.duration_s = duration;
+        if (start_m >= 0) o.course_start_m = start_m;
+        if (dt > 0) o.dt_s = dt;
         p.period_us = o.steer_period_us;
         ms_lane_params lp;
         if (n_lane) ms_lane_params_from_array(&lp, lane);
         else plant_default_lane(&lp, is_slc);
+        ms_lane_check why;
+        if (!ms_lane_params_validate(&lp, o.single, &why)) {
+            fprintf(stderr, "steerplant %s: --params: %s: %s\n", cmd, ms_lane_param_name(why.param), why.rule);
+            return 2;
+        }
         ms_dlc_result res;
         ms_dlc_status st = ms_dlc_run(vp, &o, &lp, &cfg, plant_provider, &p, NULL, &res);
-        if (st != MS_DLC_OK && st != MS_DLC_E_PROVIDER) {
-            fprintf(stderr, "steerplant %s: %s (%s%s%s)\n", cmd, ms_dlc_status_name(st), res.field ? res.field : "-",
-                    res.rule ? ": " : "", res.rule ? res.rule : "");
+        if (st == MS_DLC_E_OPTS || st == MS_DLC_E_PARAMS || st == MS_DLC_E_CONFIG || st == MS_DLC_E_COURSE) {
+            fprintf(stderr, "steerplant %s: %s: %s: %s\n", cmd, ms_dlc_status_name(st), res.field ? res.field : "-",
+                    res.rule ? res.rule : "-");
             rc = 2;
         } else {
-            if (st == MS_DLC_OK) plant_print_dlc(stdout, &o, &res);
+            if (st != MS_DLC_OK)
+                fprintf(stderr, "steerplant %s: %s at t = %.3f s (figures below cover the part simulated)\n", cmd,
+                        ms_dlc_status_name(st), res.simulated_s);
+            plant_print_dlc(stdout, &o, &lp, &res);
             rc = st == MS_DLC_OK ? 0 : 1;
         }
     }

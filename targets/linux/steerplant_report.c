@@ -11,38 +11,121 @@ ms_cfg_error plant_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_
 
 void plant_default_lane(ms_lane_params *lp, bool single)
 {
-    (void)single;
-    *lp = ms_lane_params_example;
+    /* steersim's defaults: the example set, or for the single lane change its
+     * own first bracket (targets/desktop/steersim_dlc.c). */
+    static const ms_lane_params slc = { 3.5, 3.25, 3.9, 4.0, 0, 0, 0, 0 };
+    *lp = single ? slc : ms_lane_params_example;
 }
 
-void plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r)
+static const char *wheel_label(int i, char *buf, size_t n)
 {
+    if (i < 0 || i >= MS_MAX_WHEELS)
+        return "-";
+    snprintf(buf, n, "%c%c", (i % 2) ? 'R' : 'L', (char)('1' + i / 2));
+    return buf;
+}
+
+/* The key=value lines and the table of `steersim turn` (same keys, same formats).
+ * Returns the exit status steersim would give (0 ok, 3 not steady). */
+int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r, bool allow_unsteady)
+{
+    char wl[16];
+    fprintf(o, "model=%s\n", ms_model_kind_name(opts->model));
     fprintf(o, "speed_kmh=%.3f\n", opts->speed_mps * 3.6);
-    fprintf(o, "radius_mm=%.2f\n", r->radius_mm);
-    fprintf(o, "radius_lsq_mm=%.2f\n", r->radius_lsq_mm);
-    fprintf(o, "radius_cog_mm=%.2f\n", r->radius_cog_mm);
+    fprintf(o, "dt_s=%g\n", opts->dt_s);
+    fprintf(o, "steady=%d\n", r->steady ? 1 : 0);
+    if (!r->steady) {
+        fprintf(o, "not_steady=%s%s%s%s%s\n", (r->not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
+                (r->not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",
+                (r->not_steady & MS_TURN_NS_SLIP_DRIFT) ? "slip_drift," : "",
+                (r->not_steady & MS_TURN_NS_LIFTOFF) ? "wheel_lift_off," : "",
+                (r->not_steady & MS_TURN_NS_NO_CIRCLE) ? "not_a_circle," : "");
+        fprintf(o, "radius_half1_mm=%.3f\nradius_half2_mm=%.3f\nmax_speed_dev_mps=%.4f\n", r->radius_half1_mm,
+                r->radius_half2_mm, r->max_speed_dev_mps);
+        if (!allow_unsteady) {
+            fprintf(stderr, "steerplant turn: the analysis window is not steady: figures withheld "
+                            "(--allow-unsteady prints them anyway)\n");
+            return 3;
+        }
+    }
+    fprintf(o, "radius_mm=%.3f\n", r->radius_mm);
+    fprintf(o, "radius_lsq_mm=%.3f\n", r->radius_lsq_mm);
+    fprintf(o, "radius_cog_mm=%.3f\n", r->radius_cog_mm);
     fprintf(o, "max_slip_deg=%.4f\n", r->max_slip_deg);
-    fprintf(o, "max_slip_wheel=%d\n", r->max_slip_wheel);
-    fprintf(o, "lat_acc_g=%.4f\n", r->lat_acc_cog_g);
+    fprintf(o, "max_slip_wheel=%s\n", wheel_label(r->max_slip_wheel, wl, sizeof wl));
+    fprintf(o, "lat_acc_cog_g=%.4f\n", r->lat_acc_cog_g);
+    fprintf(o, "lat_acc_body_g=%.4f\n", r->lat_acc_body_g);
     fprintf(o, "roll_deg=%.4f\n", r->roll_deg);
     fprintf(o, "yaw_rate_dps=%.4f\n", r->yaw_rate_dps);
     fprintf(o, "min_fz_n=%.1f\n", r->min_fz_n);
-    fprintf(o, "steady=%d\n", r->steady ? 1 : 0);
-    fprintf(o, "simulated_s=%.3f\n", r->simulated_s);
+    fprintf(o, "\n%-34s %14s\n", "steady turn", "value");
+    fprintf(o, "%-34s %14.1f\n", "curb-to-curb radius, 3-point (mm)", r->radius_mm);
+    fprintf(o, "%-34s %14.1f\n", "curb-to-curb radius, LSQ (mm)", r->radius_lsq_mm);
+    fprintf(o, "%-34s %14.1f\n", "CoG path radius (mm)", r->radius_cog_mm);
+    fprintf(o, "%-34s %14.3f\n", "max |slip| (deg)", r->max_slip_deg);
+    fprintf(o, "%-34s %14s\n", "  at wheel", wheel_label(r->max_slip_wheel, wl, sizeof wl));
+    fprintf(o, "%-34s %14.4f\n", "lat. acc. at CoG (g)", r->lat_acc_cog_g);
+    fprintf(o, "%-34s %14.4f\n", "lat. acc. body-fixed (g)", r->lat_acc_body_g);
+    fprintf(o, "%-34s %14.3f\n", "roll (deg)", r->roll_deg);
+    fprintf(o, "%-34s %14.3f\n", "yaw rate (deg/s)", r->yaw_rate_dps);
+    fprintf(o, "%-34s %14.0f\n", "min tire load (N)", r->min_fz_n);
+    fprintf(o, "\n");
+    return r->steady ? 0 : 3;
 }
 
-void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_dlc_result *r)
+static void wheel_name(char *buf, size_t n, int w)
 {
-    fprintf(o, "speed_kmh=%.3f\n", opts->speed_mps * 3.6);
+    if (w < 0)
+        snprintf(buf, n, "-");
+    else
+        snprintf(buf, n, "%c%d", (w & 1) ? 'R' : 'L', (w / 2) % 100 + 1);
+}
+
+/* The key=value lines and the table of `steersim dlc|slc` (same keys, same formats). */
+void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_lane_params *lp, const ms_dlc_result *r)
+{
+    const ms_course *c = &r->course;
+    char wfz[8], wsl[8];
+    wheel_name(wfz, sizeof wfz, r->min_fz_wheel);
+    wheel_name(wsl, sizeof wsl, r->max_slip_wheel);
+    bool single = opts->single;
+    fprintf(o, "maneuver=%s\n", single ? "single_lane_change" : "double_lane_change");
+    fprintf(o, "status=%s\n", r->status == MS_DLC_OK ? "ok" : ms_dlc_status_name(r->status));
+    fprintf(o, "params=%g,%g,%g,%g,%g,%g,%g,%g\n", lp->a1, lp->b1, lp->c1, lp->d1, lp->a2, lp->b2, lp->c2, lp->d2);
+    fprintf(o, "speed_target_kmh=%.3f\n", opts->speed_mps * 3.6);
+    fprintf(o, "lane_basis=%s\n", opts->lane_basis == MS_DLC_BASIS_BODY ? "body" : "track");
+    fprintf(o, "course_track_B_m=%.4f\ncourse_span_L_m=%.4f\ncourse_W1_m=%.4f\ncourse_W2_m=%.4f\n", c->track_m,
+            c->span_m, c->w1_m, c->w2_m);
+    fprintf(o, "course_start_m=%.3f\ncourse_end_m=%.3f\n", c->start_x_m, c->end_x_m);
+    fprintf(o, "cost_sample_interval_s=%.3f\n", MS_DLC_COST_DT_S);
+    fprintf(o, "cost=%.1f\n", r->cost_mm);
+    fprintf(o, "fitness=%.1f\n", -r->cost_mm);
     fprintf(o, "passed=%d\n", r->passed ? 1 : 0);
-    fprintf(o, "cost_mm=%.3f\n", r->cost_mm);
-    fprintf(o, "max_steer_pct=%.3f\n", r->max_steer_pct);
-    fprintf(o, "max_slip_deg=%.4f\n", r->max_slip_deg);
-    fprintf(o, "max_lat_acc_g=%.4f\n", r->max_lat_acc_g);
-    fprintf(o, "max_yaw_rate_dps=%.4f\n", r->max_yaw_rate_dps);
-    fprintf(o, "max_roll_deg=%.4f\n", r->max_roll_deg);
-    fprintf(o, "min_fz_n=%.1f\n", r->min_fz_n);
-    fprintf(o, "max_rear_steer_deg=%.4f\n", r->max_rear_steer_deg);
-    fprintf(o, "final_y_m=%.4f\n", r->final_y_m);
+    for (int k = 0; k < MS_COURSE_CORNERS; k++)
+        fprintf(o, "cost_%s=%.1f\n", ms_course_corner_name(k), r->cost.corner_cost_mm[k]);
+    for (int k = 0; k < c->n_sec; k++)
+        fprintf(o, "cost_%s=%.1f\n", ms_course_section_name(k), r->cost.section_cost_mm[k]);
+    fprintf(o, "max_violation_mm=%.1f\n", r->cost.max_violation_mm);
+    fprintf(o, "max_steer_pct=%.2f\n", r->max_steer_pct);
+    fprintf(o, "min_speed_kmh=%.3f\nmax_speed_kmh=%.3f\n", r->min_speed_kmh, r->max_speed_kmh);
+    fprintf(o, "max_throttle_pct=%.2f\nmax_brake_pct=%.2f\n", r->max_throttle_pct, r->max_brake_pct);
+    fprintf(o, "max_lat_acc_g=%.4f\nmax_lat_acc_body_g=%.4f\n", r->max_lat_acc_g, r->max_lat_acc_body_g);
+    fprintf(o, "max_yaw_rate_dps=%.3f\n", r->max_yaw_rate_dps);
+    fprintf(o, "max_roll_deg=%.3f\n", r->max_roll_deg);
+    fprintf(o, "min_fz_n=%.1f\nmin_fz_wheel=%s\n", r->min_fz_n, wfz);
+    fprintf(o, "max_slip_deg=%.3f\nmax_slip_wheel=%s\n", r->max_slip_deg, wsl);
+    fprintf(o, "lift_off=%d\nlifted_mask=0x%04x\n", r->lift_off ? 1 : 0, (unsigned)r->lifted_mask);
+    fprintf(o, "max_steer_L1_deg=%.3f\nmax_steer_R1_deg=%.3f\n", r->max_front_steer_deg[0], r->max_front_steer_deg[1]);
+    fprintf(o, "max_rear_steer_deg=%.6f\n", r->max_rear_steer_deg);
+    fprintf(o, "rear_authority_min=%.4f\nrear_authority_max=%.4f\n", r->min_rear_authority, r->max_rear_authority);
+    fprintf(o, "core_status=0x%04x\ncore_safe_steps=%ld\n", (unsigned)r->core_status, r->core_safe_steps);
+    fprintf(o, "final_y_m=%.3f\nfinal_yaw_deg=%.3f\n", r->final_y_m, r->final_yaw_deg);
     fprintf(o, "simulated_s=%.3f\n", r->simulated_s);
+    fprintf(o, "\n%s, %.0f km/h: %s (cost %.0f mm)\n", single ? "Single lane change" : "Double lane change",
+            opts->speed_mps * 3.6, r->passed ? "PASSED" : "FAILED", r->cost_mm);
+    fprintf(o, "  %-34s %10.1f %%\n", "max steering (front-left / max)", r->max_steer_pct);
+    fprintf(o, "  %-34s %10.2f km/h\n", "min speed", r->min_speed_kmh);
+    fprintf(o, "  %-34s %10.3f g\n", "max lateral acceleration (CoG)", r->max_lat_acc_g);
+    fprintf(o, "  %-34s %10.2f deg (%s)\n", "max tire slip angle", r->max_slip_deg, wsl);
+    fprintf(o, "  %-34s %10.4f deg\n", "max rear-axle command (axles 3-4)", r->max_rear_steer_deg);
 }

@@ -6,6 +6,7 @@
 #ifndef STEERPLANT_REPORT_H
 #define STEERPLANT_REPORT_H
 
+#include <stdbool.h>
 #include <stdio.h>
 
 #include "ms_dlc.h"
@@ -21,10 +22,11 @@ ms_cfg_error plant_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_
 /* The default lane-change parameters (steersim's). */
 void plant_default_lane(ms_lane_params *lp, bool single);
 
-/* Print the steady-turn report (key=value lines, then a human table on the same stream). */
-void plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r);
+/* Print the steady-turn report (key=value lines, then a human table); returns
+ * steersim's exit status for it (0, or 3 when not steady). */
+int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r, bool allow_unsteady);
 
 /* Print the lane-change report. */
-void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_dlc_result *r);
+void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_lane_params *lp, const ms_dlc_result *r);
 
 #endif
