@@ -656,10 +656,10 @@ static void mutate(ms_ga *ga, double *g)
                 p->reset_gene(p->ctx, &ga->rng, g, k);
             else
                 g[k] = ms_ga_uniform_grid(p, k, &ga->rng, p->lo[k], p->hi[k]);
+        } else if (p->gauss_gene) {
+            p->gauss_gene(p->ctx, &ga->rng, g, k);
         } else {
-            const double sigma = p->gauss_sigma ? p->gauss_sigma(p->ctx, g, k)
-                                                : (p->hi[k] - p->lo[k]) / 10.0;
-            g[k] += sigma * ms_rng_normal(&ga->rng);
+            g[k] += (p->hi[k] - p->lo[k]) / 10.0 * ms_rng_normal(&ga->rng);
         }
     }
 }

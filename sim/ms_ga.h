@@ -60,7 +60,7 @@ typedef enum {
 
 typedef enum {
     MS_GA_MUT_RESET = 0,        /* gene redrawn inside its limits (problem hook) */
-    MS_GA_MUT_GAUSS,            /* gene + N(0, sigma) with the problem's sigma */
+    MS_GA_MUT_GAUSS,            /* gene + N(0, sigma) (problem hook may choose sigma) */
     MS_GA_MUT_POLYNOMIAL,       /* bounded polynomial mutation (Deb & Deb 2014) */
     MS_GA_MUT_COUNT
 } ms_ga_mutation;
@@ -129,8 +129,8 @@ typedef struct {
     void (*repair)(void *ctx, ms_rng *rng, double *genes);
     /* Redraw gene k for the reset mutation (default: uniform on its grid inside its bounds). */
     void (*reset_gene)(void *ctx, ms_rng *rng, double *genes, uint32_t k);
-    /* Sigma of the gauss mutation of gene k (default: (hi - lo) / 10). */
-    double (*gauss_sigma)(void *ctx, const double *genes, uint32_t k);
+    /* Gauss mutation of gene k (default: gene + N(0, (hi - lo) / 10)); clamping and grid follow. */
+    void (*gauss_gene)(void *ctx, ms_rng *rng, double *genes, uint32_t k);
     /* Fitness of one individual; seed = its private stream.  Non-zero return = fatal error. */
     int (*eval)(void *ctx, const double *genes, uint64_t seed, ms_ga_eval *out);
     const uint32_t *cut_points; /* allowed cuts c (cut between genes c-1 and c), 1..n-1; NULL = all */

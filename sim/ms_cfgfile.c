@@ -1,0 +1,207 @@
+/* ms_cfgfile.c - steering-configuration file reader/writer (format in ms_cfgfile.h). */
+#include "ms_cfgfile.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+const ms_maxangles ms_maxangles_original = {
+    4, {-27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000}};
+
+static void errf(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || !len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+}
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char *err, size_t err_len)
+{
+    memset(out, 0, sizeof *out);
+    int have_format = 0, n_axles = -1;
+    int32_t val[2][MS_MAX_AXLES];
+    int seen[2][MS_MAX_AXLES] = {{0}};
+    int lineno = 0;
+    const char *p = text;
+    while (*p) {
+        char line[512];
+        const char *nl = strchr(p, '\n');
+        const size_t len = nl ? (size_t)(nl - p) : strlen(p);
+        lineno++;
+        if (len >= sizeof line) {
+            errf(err, err_len, "%s:%d: line longer than %zu characters", name, lineno, sizeof line - 1);
+            return -1;
+        }
+        memcpy(line, p, len);
+        line[len] = '\0';
+        p += len + (nl ? 1 : 0);
+        char *hash = strchr(line, '#');
+        if (hash)
+            *hash = '\0';
+        char *s = trim(line);
+        if (!*s)
+            continue;
+        char *eq = strchr(s, '=');
+        if (!eq) {
+            errf(err, err_len, "%s:%d: expected 'key = value', got '%s'", name, lineno, s);
+            return -1;
+        }
+        *eq = '\0';
+        char *key = trim(s), *value = trim(eq + 1);
+        if (!strcmp(key, "format")) {
+            if (strcmp(value, "multisteer-maxangles 1")) {
+                errf(err, err_len, "%s:%d: format = '%s' (allowed: 'multisteer-maxangles 1')", name,
+                     lineno, value);
+                return -1;
+            }
+            have_format = 1;
+        } else if (!strcmp(key, "axles")) {
+            char *end;
+            const long v = strtol(value, &end, 10);
+            if (*end || end == value || v < 1 || v > MS_MAX_AXLES) {
+                errf(err, err_len, "%s:%d: axles = '%s' (allowed: integer 1..%d)", name, lineno, value,
+                     MS_MAX_AXLES);
+                return -1;
+            }
+            n_axles = (int)v;
+        } else if ((key[0] == 'L' || key[0] == 'R') && key[1] >= '1' && key[1] <= '9' && !key[2]) {
+            const int side = key[0] == 'R';
+            const int ax = key[1] - '1';
+            if (ax >= MS_MAX_AXLES) {
+                errf(err, err_len, "%s:%d: key '%s' (axles 1..%d)", name, lineno, key, MS_MAX_AXLES);
+                return -1;
+            }
+            char *end;
+            errno = 0;
+            const double deg = strtod(value, &end);
+            const double mdeg = deg * 1000.0;
+            if (*end || end == value || errno || !isfinite(deg) || fabs(deg) > 90.0) {
+                errf(err, err_len, "%s:%d: %s = '%s' (allowed: degrees in [-90, 90])", name, lineno, key,
+                     value);
+                return -1;
+            }
+            if (fabs(mdeg - round(mdeg)) > 1e-6) {
+                errf(err, err_len, "%s:%d: %s = '%s' (allowed: at most 3 decimals, 0.001 deg)", name,
+                     lineno, key, value);
+                return -1;
+            }
+            if (seen[side][ax]) {
+                errf(err, err_len, "%s:%d: %s given twice", name, lineno, key);
+                return -1;
+            }
+            seen[side][ax] = 1;
+            val[side][ax] = (int32_t)lround(mdeg);
+        } else if (!strncmp(key, "x_", 2)) {
+            /* provenance, ignored */
+        } else {
+            errf(err, err_len, "%s:%d: unknown key '%s' (allowed: format, axles, L1..L%d, R1..R%d, x_*)",
+                 name, lineno, key, MS_MAX_AXLES, MS_MAX_AXLES);
+            return -1;
+        }
+    }
+    if (!have_format) {
+        errf(err, err_len, "%s: missing 'format = multisteer-maxangles 1'", name);
+        return -1;
+    }
+    if (n_axles < 0) {
+        errf(err, err_len, "%s: missing 'axles = N'", name);
+        return -1;
+    }
+    for (int side = 0; side < 2; side++)
+        for (int a = 0; a < MS_MAX_AXLES; a++) {
+            if (a < n_axles && !seen[side][a]) {
+                errf(err, err_len, "%s: missing %c%d (axles = %d needs L1..L%d and R1..R%d)", name,
+                     side ? 'R' : 'L', a + 1, n_axles, n_axles, n_axles);
+                return -1;
+            }
+            if (a >= n_axles && seen[side][a]) {
+                errf(err, err_len, "%s: %c%d given but axles = %d", name, side ? 'R' : 'L', a + 1, n_axles);
+                return -1;
+            }
+        }
+    out->n_axles = (uint8_t)n_axles;
+    for (int a = 0; a < n_axles; a++) {
+        out->thesis_mdeg[a] = val[0][a];
+        out->thesis_mdeg[n_axles + a] = val[1][a];
+    }
+    return 0;
+}
+
+int ms_cfgfile_load(const char *path, ms_maxangles *out, char *err, size_t err_len)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        errf(err, err_len, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    char text[16384];
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    const int too_big = !feof(f);
+    fclose(f);
+    if (too_big) {
+        errf(err, err_len, "%s: larger than %zu bytes", path, sizeof text - 1);
+        return -1;
+    }
+    text[n] = '\0';
+    return ms_cfgfile_parse(text, path, out, err, err_len);
+}
+
+int ms_cfgfile_write(const char *path, const ms_maxangles *a, const char *extra_lines)
+{
+    char tmp[4096];
+    if (a->n_axles < 1 || a->n_axles > MS_MAX_AXLES ||
+        snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+        errno = EINVAL;
+        return -1;
+    }
+    FILE *f = fopen(tmp, "w");
+    if (!f)
+        return -1;
+    fprintf(f, "# multisteer steering configuration: maximum wheel angles for a left turn,\n"
+               "# thesis signs (front axles negative), degrees.  Read by steersim --config.\n"
+               "format = multisteer-maxangles 1\naxles = %u\n",
+            (unsigned)a->n_axles);
+    if (extra_lines && *extra_lines)
+        fprintf(f, "%s%s", extra_lines, extra_lines[strlen(extra_lines) - 1] == '\n' ? "" : "\n");
+    for (int side = 0; side < 2; side++)
+        for (int k = 0; k < a->n_axles; k++) {
+            const int32_t m = a->thesis_mdeg[side * a->n_axles + k];
+            const int32_t am = m < 0 ? -m : m;
+            fprintf(f, "%c%d = %s%d.%03d\n", side ? 'R' : 'L', k + 1, m < 0 ? "-" : "", (int)(am / 1000),
+                    (int)(am % 1000));
+        }
+    int bad = ferror(f);
+    if (fclose(f) != 0)
+        bad = 1;
+    if (bad || rename(tmp, path) != 0) {
+        const int e = errno;
+        unlink(tmp);
+        errno = e ? e : EIO;
+        return -1;
+    }
+    return 0;
+}
+
+void ms_maxangles_to_deg(const ms_maxangles *a, double *deg)
+{
+    for (int i = 0; i < 2 * a->n_axles; i++)
+        deg[i] = a->thesis_mdeg[i] / 1000.0;
+}

@@ -1,0 +1,1204 @@
+/* steeropt - the genetic-algorithm optimiser of the thesis (METHOD.md 4, 5, 6).
+ *
+ *   steeropt turn  [--run 1..6 | GA flags] [--bias B1] [--fitness biased|penalty]
+ *   steeropt dlc   [--angles L1,..,R4 | --config original|FILE] [GA flags]
+ *   steeropt calibrate [GA flags] [--polish N]
+ *   steeropt sweep --b1 LIST [GA flags]
+ *   steeropt sphere [GA flags] [--eval-delay-us N]   (synthetic problem: tests, engine bench)
+ *
+ * Every run: progress per generation on stderr; key=value lines and a human
+ * table on stdout; files in --out DIR (generations.csv, checkpoint.txt, fitness.svg,
+ * the best individual's files).  --resume DIR continues from DIR/checkpoint.txt
+ * bit-identically; Ctrl-C (SIGINT/SIGTERM) stops after the current generation
+ * with a valid checkpoint.
+ */
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "ms_cfgfile.h"
+#include "ms_ckpt.h"
+#include "ms_dlc.h"
+#include "ms_ga.h"
+#include "ms_ga_pool.h"
+#include "ms_plots.h"
+#include "ms_prob_calib.h"
+#include "ms_prob_dlc.h"
+#include "ms_prob_turn.h"
+#include "ms_svg.h"
+#include "ms_trace.h"
+#include "ms_turn.h"
+#include "ms_vehicle.h"
+
+static volatile sig_atomic_t g_stop = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- argument parsing ----------------------------------------------------- */
+
+#define USAGE_ERR 2
+
+static int bad_value(const char *opt, const char *val, const char *allowed)
+{
+    fprintf(stderr, "steeropt: %s = '%s' is not allowed (allowed: %s)\n", opt, val ? val : "(missing)",
+            allowed);
+    return USAGE_ERR;
+}
+
+static int parse_u(const char *opt, const char *s, unsigned long long lo, unsigned long long hi,
+                   unsigned long long *v)
+{
+    char allowed[96];
+    snprintf(allowed, sizeof allowed, "integer %llu .. %llu", lo, hi);
+    if (!s || !*s || s[0] == '-')
+        return bad_value(opt, s, allowed);
+    char *end;
+    errno = 0;
+    const unsigned long long x = strtoull(s, &end, 10);
+    if (errno || *end || x < lo || x > hi)
+        return bad_value(opt, s, allowed);
+    *v = x;
+    return 0;
+}
+
+static int parse_f(const char *opt, const char *s, double lo, double hi, double *v)
+{
+    char allowed[96];
+    snprintf(allowed, sizeof allowed, "number %g .. %g", lo, hi);
+    if (!s || !*s)
+        return bad_value(opt, s, allowed);
+    char *end;
+    errno = 0;
+    const double x = strtod(s, &end);
+    if (errno || *end || !isfinite(x) || x < lo || x > hi)
+        return bad_value(opt, s, allowed);
+    *v = x;
+    return 0;
+}
+
+/* Options every subcommand shares. */
+typedef struct {
+    ms_ga_settings set;
+    unsigned threads;
+    const char *out_dir;
+    const char *resume_dir;
+    int ga_flags_given;          /* a GA setting was given (refused with --resume) */
+    int quiet;
+} common_opts;
+
+/* Table 4.4 presets (mating and mutation columns un-swapped, METHOD.md 4). */
+typedef struct {
+    unsigned pop;
+    ms_ga_selection sel;
+    ms_ga_pairing pair;
+    ms_ga_mating mate;
+    ms_ga_mutation mut;
+    double b1;
+} preset;
+
+static const preset presets[6] = {
+    {20, MS_GA_SEL_FITTEST_HALF, MS_GA_PAIR_RANDOM, MS_GA_MATE_SINGLE_POINT, MS_GA_MUT_RESET, 0.5},
+    {40, MS_GA_SEL_FITTEST_HALF, MS_GA_PAIR_RANDOM, MS_GA_MATE_SINGLE_POINT, MS_GA_MUT_RESET, 0.5},
+    {20, MS_GA_SEL_FITTEST_HALF, MS_GA_PAIR_RANDOM, MS_GA_MATE_SINGLE_POINT, MS_GA_MUT_RESET, 0.6},
+    {20, MS_GA_SEL_FITTEST_HALF, MS_GA_PAIR_RANDOM, MS_GA_MATE_SINGLE_POINT, MS_GA_MUT_RESET, 0.7},
+    {20, MS_GA_SEL_ROULETTE, MS_GA_PAIR_WEIGHTED, MS_GA_MATE_SINGLE_STATION, MS_GA_MUT_GAUSS, 0.5},
+    {20, MS_GA_SEL_ROULETTE, MS_GA_PAIR_WEIGHTED, MS_GA_MATE_SINGLE_STATION, MS_GA_MUT_GAUSS, 0.7},
+};
+
+static void apply_preset(ms_ga_settings *s, const preset *p)
+{
+    s->pop = p->pop;
+    s->selection = p->sel;
+    s->pairing = p->pair;
+    s->mating = p->mate;
+    s->mutation = p->mut;
+}
+
+static const char common_help[] =
+    "GA settings (defaults: the thesis's basic GA):\n"
+    "  --pop N              population, 4..4096 (default 20)\n"
+    "  --selection NAME     fittest-half (default), random, roulette, tournament\n"
+    "  --pairing NAME       fittest, random (default), weighted-random\n"
+    "  --mating NAME        single-point (default), two-point, single-station, sbx\n"
+    "  --mutation NAME      reset (default), gauss, polynomial\n"
+    "  --mutation-rate N    genes mutated per individual (default 1)\n"
+    "  --elite N            individuals passed unchanged (default 1)\n"
+    "  --tournament N       tournament size (default 2)\n"
+    "  --max-gen N          stop when the generation count reaches N (default 100)\n"
+    "  --stall-gen N        stop when the best is unchanged N generations (default 50, 0 = off)\n"
+    "  --avg-target X|off   stop when the average fitness >= X (turn default -0.1)\n"
+    "  --best-target X|off  stop when the best fitness >= X (default 0)\n"
+    "  --seed N             generator seed (default 1)\n"
+    "  --threads N          evaluation threads (default: the number of cores)\n"
+    "  --out DIR            output directory (default build/steeropt-<command>)\n"
+    "  --resume DIR         continue the run checkpointed in DIR (settings from the checkpoint)\n"
+    "  --quiet              no progress lines\n";
+
+/* Parse one common option at argv[*i]; returns 0 handled, 1 not a common option, 2 error. */
+static int parse_common(int argc, char **argv, int *i, common_opts *c)
+{
+    const char *o = argv[*i];
+    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+    unsigned long long u;
+    double d;
+    int rc = 0, takes = 1, ga = 1;
+    if (!strcmp(o, "--pop")) {
+        if (!(rc = parse_u(o, v, 4, MS_GA_MAX_POP, &u)))
+            c->set.pop = (uint32_t)u;
+    } else if (!strcmp(o, "--selection")) {
+        if (!ms_ga_selection_parse(v, &c->set.selection))
+            rc = bad_value(o, v, ms_ga_selection_names());
+    } else if (!strcmp(o, "--pairing")) {
+        if (!ms_ga_pairing_parse(v, &c->set.pairing))
+            rc = bad_value(o, v, ms_ga_pairing_names());
+    } else if (!strcmp(o, "--mating")) {
+        if (!ms_ga_mating_parse(v, &c->set.mating))
+            rc = bad_value(o, v, ms_ga_mating_names());
+    } else if (!strcmp(o, "--mutation")) {
+        if (!ms_ga_mutation_parse(v, &c->set.mutation))
+            rc = bad_value(o, v, ms_ga_mutation_names());
+    } else if (!strcmp(o, "--mutation-rate")) {
+        if (!(rc = parse_u(o, v, 0, MS_GA_MAX_GENES, &u)))
+            c->set.mutation_rate = (uint32_t)u;
+    } else if (!strcmp(o, "--elite")) {
+        if (!(rc = parse_u(o, v, 0, MS_GA_MAX_POP, &u)))
+            c->set.n_elite = (uint32_t)u;
+    } else if (!strcmp(o, "--tournament")) {
+        if (!(rc = parse_u(o, v, 2, 64, &u)))
+            c->set.tournament_size = (uint32_t)u;
+    } else if (!strcmp(o, "--max-gen")) {
+        if (!(rc = parse_u(o, v, 1, 100000, &u)))
+            c->set.max_gen = (uint32_t)u;
+    } else if (!strcmp(o, "--stall-gen")) {
+        if (!(rc = parse_u(o, v, 0, 100000, &u)))
+            c->set.stall_gen = (uint32_t)u;
+    } else if (!strcmp(o, "--avg-target") || !strcmp(o, "--best-target")) {
+        const int avg = o[2] == 'a';
+        if (v && !strcmp(v, "off")) {
+            if (avg)
+                c->set.use_avg_target = false;
+            else
+                c->set.use_best_target = false;
+        } else if (!(rc = parse_f(o, v, -1e300, 1e300, &d))) {
+            if (avg) {
+                c->set.use_avg_target = true;
+                c->set.avg_target = d;
+            } else {
+                c->set.use_best_target = true;
+                c->set.best_target = d;
+            }
+        }
+    } else if (!strcmp(o, "--seed")) {
+        if (!(rc = parse_u(o, v, 0, UINT64_MAX, &u)))
+            c->set.seed = (uint64_t)u;
+    } else if (!strcmp(o, "--threads")) {
+        ga = 0;
+        if (!(rc = parse_u(o, v, 1, MS_GA_POOL_MAX_THREADS, &u)))
+            c->threads = (unsigned)u;
+    } else if (!strcmp(o, "--out")) {
+        ga = 0;
+        if (!v || !*v)
+            rc = bad_value(o, v, "a directory path");
+        c->out_dir = v;
+    } else if (!strcmp(o, "--resume")) {
+        ga = 0;
+        if (!v || !*v)
+            rc = bad_value(o, v, "a directory holding checkpoint.txt");
+        c->resume_dir = v;
+    } else if (!strcmp(o, "--quiet")) {
+        ga = 0;
+        takes = 0;
+        c->quiet = 1;
+    } else {
+        return 1;
+    }
+    if (rc)
+        return 2;
+    c->ga_flags_given |= ga;
+    *i += takes;
+    return 0;
+}
+
+/* ---- files ---------------------------------------------------------------- */
+
+static int mkdir_p(const char *dir)
+{
+    char buf[1024];
+    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf)
+        return -1;
+    for (char *p = buf + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            if (mkdir(buf, 0777) && errno != EEXIST)
+                return -1;
+            *p = '/';
+        }
+    if (mkdir(buf, 0777) && errno != EEXIST)
+        return -1;
+    return 0;
+}
+
+static void path_in(char *buf, size_t len, const char *dir, const char *name)
+{
+    snprintf(buf, len, "%s/%s", dir, name);
+}
+
+/* ---- the run harness ------------------------------------------------------ */
+
+typedef struct app app;
+struct app {
+    const char *name;            /* checkpoint problem name */
+    ms_ga_problem prob;
+    const char *(*gene_name)(unsigned k);
+    ms_ckpt_kv extra[MS_CKPT_MAX_EXTRA];
+    uint32_t n_extra;
+    /* after the run: print the best individual's figures and write its files */
+    int (*report)(app *a, const ms_ga *ga, const char *dir);
+    void *ctx;
+};
+
+static void add_extra(app *a, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void add_extra(app *a, const char *key, const char *fmt, ...)
+{
+    if (a->n_extra >= MS_CKPT_MAX_EXTRA)
+        return;
+    ms_ckpt_kv *kv = &a->extra[a->n_extra++];
+    snprintf(kv->key, sizeof kv->key, "%s", key);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(kv->value, sizeof kv->value, fmt, ap);
+    va_end(ap);
+}
+
+static void csv_header(FILE *f, const app *a)
+{
+    fprintf(f, "generation,evaluations,best,average,rank,fitness,violation");
+    for (unsigned k = 0; k < a->prob.n_genes; k++)
+        fprintf(f, ",%s", a->gene_name(k));
+    fputc('\n', f);
+}
+
+static void csv_generation(FILE *f, const ms_ga *ga)
+{
+    const ms_ga_gen_stats *h = &ga->hist[ga->generation];
+    for (uint32_t i = 0; i < ga->set.pop; i++) {
+        fprintf(f, "%" PRIu32 ",%" PRIu64 ",%.17g,%.17g,%" PRIu32 ",%.17g,%.17g", ga->generation,
+                h->evaluations, h->best, h->average, i, ga->res[i].fitness, ga->res[i].violation);
+        const double *g = ms_ga_genes(ga, i);
+        for (uint32_t k = 0; k < ga->prob.n_genes; k++)
+            fprintf(f, ",%.10g", g[k]);
+        fputc('\n', f);
+    }
+}
+
+/* Keep the header and the rows of generations <= gen (a resume drops what the
+ * checkpoint does not cover); temp + rename. */
+static int csv_truncate(const char *path, uint32_t gen)
+{
+    char tmp[1200];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+        return -1;
+    FILE *in = fopen(path, "r");
+    if (!in)
+        return -1;
+    FILE *out = fopen(tmp, "w");
+    if (!out) {
+        fclose(in);
+        return -1;
+    }
+    char line[16384];
+    int first = 1;
+    while (fgets(line, sizeof line, in)) {
+        if (first) {
+            fputs(line, out);
+            first = 0;
+            continue;
+        }
+        char *end;
+        const unsigned long g = strtoul(line, &end, 10);
+        if (end != line && *end == ',' && g <= gen && strchr(line, '\n'))
+            fputs(line, out);
+    }
+    fclose(in);
+    const int bad = ferror(out);
+    if (fclose(out) || bad || rename(tmp, path)) {
+        unlink(tmp);
+        return -1;
+    }
+    return 0;
+}
+
+/* Best and average fitness per generation (the thesis's figures 4.9-4.14). */
+static int fitness_svg(const char *path, const ms_ga *ga, const char *title)
+{
+    const uint32_t G = ga->generation + 1u;
+    double *x = malloc(sizeof(double) * G), *best = malloc(sizeof(double) * G), *avg = malloc(sizeof(double) * G);
+    if (!x || !best || !avg) {
+        free(x);
+        free(best);
+        free(avg);
+        return -1;
+    }
+    double blo = INFINITY, bhi = -INFINITY;
+    for (uint32_t g = 0; g < G; g++) {
+        x[g] = g;
+        best[g] = ga->hist[g].best;
+        if (isfinite(best[g])) {
+            blo = fmin(blo, best[g]);
+            bhi = fmax(bhi, best[g]);
+        }
+    }
+    /* an average dragged down by a failed run (-1e9) would flatten the plot: such
+     * averages are clipped out (NaN breaks the line) */
+    const double spread = (bhi > blo ? bhi - blo : fabs(bhi) + 0.1);
+    double lo = blo, hi = bhi;
+    for (uint32_t g = 0; g < G; g++) {
+        avg[g] = ga->hist[g].average;
+        if (!isfinite(avg[g]) || avg[g] < blo - 10.0 * spread)
+            avg[g] = NAN;
+        else
+            lo = fmin(lo, avg[g]);
+    }
+    double x0 = 0, x1 = G > 1 ? (double)(G - 1u) : 1.0;
+    ms_svg_nice_range(&x0, &x1);
+    ms_svg_nice_range(&lo, &hi);
+    ms_svg s;
+    int rc = -1;
+    if (ms_svg_open(&s, path, 800, 500, title)) {
+        ms_svg_panel(&s, 80, 50, 680, 380, x0, x1, lo, hi, title, "generation", "fitness");
+        ms_svg_line(&s, x, 1, best, 1, G, "#1f77b4", 2.0, NULL, "best");
+        ms_svg_line(&s, x, 1, avg, 1, G, "#ff7f0e", 1.5, "6,3", "average");
+        ms_svg_legend(&s, 1);
+        rc = ms_svg_close(&s) ? 0 : -1;
+    }
+    free(x);
+    free(best);
+    free(avg);
+    return rc;
+}
+
+static int run_ga(app *a, common_opts *c, const char *default_dir)
+{
+    const char *dir = c->resume_dir ? c->resume_dir : (c->out_dir ? c->out_dir : default_dir);
+    char ckpt[1100], csv[1100], tmp[1100];
+    path_in(ckpt, sizeof ckpt, dir, "checkpoint.txt");
+    path_in(csv, sizeof csv, dir, "generations.csv.part");
+    if (mkdir_p(dir)) {
+        fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    const char *field = NULL;
+    const ms_ga_status chk = ms_ga_check(&c->set, &a->prob, &field);
+    if (chk != MS_GA_OK) {
+        fprintf(stderr, "steeropt: setting %s is not allowed for this problem (%s)\n", field ? field : "?",
+                ms_ga_status_name(chk));
+        return USAGE_ERR;
+    }
+    const size_t mem_size = ms_ga_mem_size(&c->set, &a->prob);
+    void *mem = malloc(mem_size);
+    ms_ga ga;
+    ms_ga_pool pool;
+    const unsigned threads = c->threads ? c->threads : ms_ga_pool_cores();
+    if (!mem || ms_ga_pool_start(&pool, threads)) {
+        fprintf(stderr, "steeropt: out of memory or cannot start %u threads\n", threads);
+        free(mem);
+        return 1;
+    }
+    int rc = 0;
+    FILE *fcsv = NULL;
+    if (ms_ga_init(&ga, &c->set, &a->prob, ms_ga_pool_batch, &pool, mem, mem_size) != MS_GA_OK) {
+        fprintf(stderr, "steeropt: GA initialisation failed\n");
+        rc = 1;
+        goto out;
+    }
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+
+    const double t0 = now_s();
+    uint64_t evals0 = 0;
+    if (c->resume_dir) {
+        char err[512];
+        if (ms_ckpt_read_state(ckpt, &ga, err, sizeof err)) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", dir, err);
+            rc = 1;
+            goto out;
+        }
+        if (csv_truncate(csv, ga.generation)) {
+            fprintf(stderr, "steeropt: --resume %s: cannot read %s: %s\n", dir, csv, strerror(errno));
+            rc = 1;
+            goto out;
+        }
+        fcsv = fopen(csv, "a");
+        evals0 = ga.evaluations;
+        if (!c->quiet)
+            fprintf(stderr, "resumed %s at generation %u (%" PRIu64 " evaluations)\n", dir, ga.generation,
+                    ga.evaluations);
+    } else {
+        fcsv = fopen(csv, "w");
+        if (fcsv)
+            csv_header(fcsv, a);
+        if (ms_ga_start(&ga) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: evaluation of generation 0 failed\n");
+            rc = 1;
+            goto out;
+        }
+    }
+    if (!fcsv) {
+        fprintf(stderr, "steeropt: %s: %s\n", csv, strerror(errno));
+        rc = 1;
+        goto out;
+    }
+    int first = !c->resume_dir;
+    ms_ga_termination term = ga.term;
+    for (;;) {
+        if (first) {
+            /* generation 0 */
+            csv_generation(fcsv, &ga);
+            first = 0;
+        }
+        /* CSV rows first, then the checkpoint: a kill between the two leaves rows the
+         * resume drops, never a checkpoint ahead of the CSV. */
+        if (fflush(fcsv) || ms_ckpt_write(ckpt, &ga, a->name, a->extra, a->n_extra)) {
+            fprintf(stderr, "steeropt: writing %s: %s\n", ckpt, strerror(errno));
+            rc = 1;
+            goto out;
+        }
+        if (!c->quiet) {
+            const ms_ga_gen_stats *h = &ga.hist[ga.generation];
+            const double dt = now_s() - t0;
+            fprintf(stderr, "gen %4u best=%.6g avg=%.6g evals=%" PRIu64 " rate=%.1f/s\n", ga.generation,
+                    h->best, h->average, h->evaluations,
+                    dt > 0 ? (double)(ga.evaluations - evals0) / dt : 0.0);
+        }
+        if (term != MS_GA_RUNNING || g_stop)
+            break;
+        if (ms_ga_step(&ga, &term) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: evaluation failed in generation %u\n", ga.generation + 1u);
+            rc = 1;
+            goto out;
+        }
+        csv_generation(fcsv, &ga);
+    }
+    fclose(fcsv);
+    fcsv = NULL;
+    const double wall = now_s() - t0;
+    const int interrupted = term == MS_GA_RUNNING;
+    printf("problem=%s\n", a->name);
+    printf("settings=pop %u, %s, %s, %s, %s, rate %u, elite %u, seed %" PRIu64 "\n", ga.set.pop,
+           ms_ga_selection_name(ga.set.selection), ms_ga_pairing_name(ga.set.pairing),
+           ms_ga_mating_name(ga.set.mating), ms_ga_mutation_name(ga.set.mutation), ga.set.mutation_rate,
+           ga.set.n_elite, ga.set.seed);
+    for (uint32_t i = 0; i < a->n_extra; i++)
+        printf("%s=%s\n", a->extra[i].key, a->extra[i].value);
+    printf("best_fitness=%.10g\n", ga.res[0].fitness);
+    printf("best_violation=%.10g\n", ga.res[0].violation);
+    printf("generations=%u\n", ga.generation);
+    printf("evaluations=%" PRIu64 "\n", ga.evaluations);
+    printf("evaluations_formula=%" PRIu64 "\n",
+           (uint64_t)ga.set.pop + (uint64_t)(ga.set.pop - ga.set.n_elite) * ga.generation);
+    printf("termination=%s\n", interrupted ? "interrupted" : ms_ga_termination_name(term));
+    printf("threads=%u\n", threads);
+    printf("wall_s=%.3f\n", wall);
+    printf("evals_per_s=%.2f\n", wall > 0 ? (double)(ga.evaluations - evals0) / wall : 0.0);
+    for (unsigned k = 0; k < a->prob.n_genes; k++)
+        printf("best_%s=%.10g\n", a->gene_name(k), ms_ga_genes(&ga, 0)[k]);
+    if (interrupted) {
+        printf("resume=steeropt %s --resume %s\n", a->name, dir);
+        fprintf(stderr, "steeropt: stopped after generation %u; continue with: steeropt %s --resume %s\n",
+                ga.generation, a->name, dir);
+        rc = 130;
+        goto out;
+    }
+    /* final files */
+    path_in(tmp, sizeof tmp, dir, "generations.csv");
+    if (rename(csv, tmp)) {
+        fprintf(stderr, "steeropt: %s: %s\n", tmp, strerror(errno));
+        rc = 1;
+    }
+    printf("csv=%s\n", tmp);
+    path_in(tmp, sizeof tmp, dir, "fitness.svg");
+    char title[160];
+    snprintf(title, sizeof title, "%s: best and average fitness per generation", a->name);
+    if (fitness_svg(tmp, &ga, title)) {
+        fprintf(stderr, "steeropt: %s: cannot write\n", tmp);
+        rc = 1;
+    }
+    printf("fitness_svg=%s\n", tmp);
+    if (a->report && a->report(a, &ga, dir))
+        rc = 1;
+out:
+    if (fcsv)
+        fclose(fcsv);
+    ms_ga_pool_stop(&pool);
+    free(mem);
+    return rc;
+}
+
+/* Resume: load the header, check the problem, take its settings. */
+static int resume_header(common_opts *c, const char *problem, ms_ckpt_header *h)
+{
+    if (c->ga_flags_given) {
+        fprintf(stderr, "steeropt: --resume takes the GA settings from the checkpoint; only --threads "
+                        "and --quiet may be given with it\n");
+        return USAGE_ERR;
+    }
+    char path[1100], err[512];
+    path_in(path, sizeof path, c->resume_dir, "checkpoint.txt");
+    if (ms_ckpt_read_header(path, h, err, sizeof err)) {
+        fprintf(stderr, "steeropt: --resume %s: %s\n", c->resume_dir, err);
+        return 1;
+    }
+    if (strcmp(h->problem, problem)) {
+        fprintf(stderr, "steeropt: --resume %s: checkpoint is of problem '%s', not '%s'\n", c->resume_dir,
+                h->problem, problem);
+        return USAGE_ERR;
+    }
+    c->set = h->set;
+    return 0;
+}
+
+static void common_defaults(common_opts *c)
+{
+    memset(c, 0, sizeof *c);
+    ms_ga_settings_default(&c->set);
+}
+
+/* ---- turn ----------------------------------------------------------------- */
+
+typedef struct {
+    ms_prob_turn t;
+    int preset;
+} turn_app;
+
+static void print_turn_figures(const char *prefix, const ms_turn_result *r)
+{
+    printf("%sradius_mm=%.3f\n", prefix, r->radius_mm);
+    printf("%sradius_lsq_mm=%.3f\n", prefix, r->radius_lsq_mm);
+    printf("%smax_slip_deg=%.4f\n", prefix, r->max_slip_deg);
+    printf("%smax_slip_wheel=%c%d\n", prefix, (r->max_slip_wheel % 2) ? 'R' : 'L', r->max_slip_wheel / 2 + 1);
+    printf("%slat_acc_cog_g=%.4f\n", prefix, r->lat_acc_cog_g);
+    printf("%slat_acc_body_g=%.4f\n", prefix, r->lat_acc_body_g);
+    printf("%sroll_deg=%.4f\n", prefix, r->roll_deg);
+    printf("%ssteady=%d\n", prefix, r->steady ? 1 : 0);
+}
+
+static int turn_report(app *a, const ms_ga *ga, const char *dir)
+{
+    turn_app *ta = a->ctx;
+    const ms_prob_turn *t = &ta->t;
+    const double *best = ms_ga_genes(ga, 0);
+    const size_t cap = (size_t)(t->opts.duration_s / 0.05) + 8u;
+    ms_trace_sample *buf = malloc(cap * sizeof *buf);
+    if (!buf)
+        return -1;
+    ms_trace tr;
+    ms_trace_init(&tr, buf, cap, 0.05, 4);
+    ms_turn_result rb, ro;
+    int rc = 0;
+    if (ms_prob_turn_simulate(t, best, &tr, &rb) != MS_TURN_OK ||
+        ms_turn_run_local(t->vp, &t->opts, ms_maxangles_original.thesis_mdeg, NULL, &ro) != MS_TURN_OK) {
+        fprintf(stderr, "steeropt: the best individual's turn failed (%s)\n", ms_turn_status_name(rb.status));
+        free(buf);
+        return -1;
+    }
+    print_turn_figures("", &rb);
+    print_turn_figures("original_", &ro);
+    const double dr = 100.0 * (rb.radius_mm - ro.radius_mm) / ro.radius_mm;
+    const double ds = 100.0 * (rb.max_slip_deg - ro.max_slip_deg) / ro.max_slip_deg;
+    printf("change_radius_pct=%.3f\nchange_max_slip_pct=%.3f\n", dr, ds);
+    printf("fitness_of_original=%.6f\n", ms_prob_turn_biased(t->b1, ro.radius_mm, ro.max_slip_deg));
+    /* files */
+    char path[1100], extra[512];
+    ms_maxangles ma = {4, {0}};
+    ms_prob_turn_mdeg(best, ma.thesis_mdeg);
+    snprintf(extra, sizeof extra,
+             "x_source = steeropt turn (GA best)\nx_fitness = %.10g\nx_seed = %" PRIu64
+             "\nx_radius_mm = %.3f\nx_max_slip_deg = %.4f\n",
+             ga->res[0].fitness, ga->set.seed, rb.radius_mm, rb.max_slip_deg);
+    path_in(path, sizeof path, dir, "best.cfg");
+    if (ms_cfgfile_write(path, &ma, extra)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, strerror(errno));
+        rc = -1;
+    }
+    printf("best_config=%s\n", path);
+    char err[256];
+    path_in(path, sizeof path, dir, "turn.svg");
+    if (ms_plot_turn_svg(path, &tr, &rb, t->vp, t->opts.window_start_s, "best individual: steady turn", err,
+                         sizeof err)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, err);
+        rc = -1;
+    }
+    printf("turn_svg=%s\n", path);
+    path_in(path, sizeof path, dir, "turn.csv");
+    if (ms_trace_write_csv(&tr, path, err, sizeof err)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, err);
+        rc = -1;
+    }
+    printf("turn_csv=%s\n", path);
+    /* human table */
+    printf("\n%-22s %12s %12s %9s\n", "", "original", "optimised", "change");
+    printf("%-22s %12.2f %12.2f %8.2f%%\n", "radius (mm)", ro.radius_mm, rb.radius_mm, dr);
+    printf("%-22s %12.3f %12.3f %8.2f%%\n", "max slip (deg)", ro.max_slip_deg, rb.max_slip_deg, ds);
+    printf("%-22s %12.4f %12.4f\n", "lat. acc. body (g)", ro.lat_acc_body_g, rb.lat_acc_body_g);
+    printf("%-22s %12.3f %12.3f\n", "roll (deg)", ro.roll_deg, rb.roll_deg);
+    printf("%-22s", "angles L1..L4 R1..R4");
+    for (int k = 0; k < 8; k++)
+        printf(" %.1f", best[k]);
+    printf("\nplots: %s/fitness.svg %s/turn.svg; configuration: %s/best.cfg\n", dir, dir, dir);
+    free(buf);
+    return rc;
+}
+
+static const ms_vehicle_params *g_vehicle = &ms_vehicle_ref8x8;
+
+static void turn_help(void)
+{
+    printf("usage: steeropt turn [--run 1..6] [options]\n"
+           "Optimise the 8 maximum steer angles for the 10 km/h steady turn (METHOD.md 3, 4).\n"
+           "  --run N              Table 4.4 preset N (population, operators, biases)\n"
+           "  --bias B1            radius bias b1 of eq. 4.10, 0..1 (b2 = 1 - b1; default 0.5)\n"
+           "  --fitness NAME       biased (eq. 4.10, default) or penalty (eq. 4.6)\n"
+           "  --early-stop         stop each turn once steady (see docs/optimiser.md)\n"
+           "%s",
+           common_help);
+}
+
+static int cmd_turn(int argc, char **argv)
+{
+    common_opts c;
+    common_defaults(&c);
+    int run = 0, early = 0, bias_given = 0;
+    double b1 = 0.5;
+    ms_turn_fitness kind = MS_TURN_FIT_BIASED;
+    int sel_given = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        unsigned long long u;
+        const int r = parse_common(argc, argv, &i, &c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0) {
+            sel_given = 1;
+            continue;
+        }
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            turn_help();
+            return 0;
+        } else if (!strcmp(o, "--run")) {
+            if (parse_u(o, v, 1, 6, &u))
+                return USAGE_ERR;
+            run = (int)u;
+            i++;
+        } else if (!strcmp(o, "--bias")) {
+            if (parse_f(o, v, 0.0, 1.0, &b1))
+                return USAGE_ERR;
+            bias_given = 1;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--fitness")) {
+            if (v && !strcmp(v, "biased"))
+                kind = MS_TURN_FIT_BIASED;
+            else if (v && !strcmp(v, "penalty"))
+                kind = MS_TURN_FIT_PENALTY;
+            else
+                return bad_value(o, v, "biased, penalty");
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--early-stop")) {
+            early = 1;
+            c.ga_flags_given = 1;
+        } else {
+            fprintf(stderr, "steeropt turn: unknown option '%s' (see --help)\n", o);
+            return USAGE_ERR;
+        }
+    }
+    (void)sel_given;
+    if (c.resume_dir) {
+        ms_ckpt_header h;
+        if (run) {
+            fprintf(stderr, "steeropt: --run cannot be combined with --resume\n");
+            return USAGE_ERR;
+        }
+        const int r = resume_header(&c, "turn", &h);
+        if (r)
+            return r;
+        const char *s;
+        if ((s = ms_ckpt_extra(&h, "bias")))
+            b1 = strtod(s, NULL);
+        if ((s = ms_ckpt_extra(&h, "fitness")))
+            kind = !strcmp(s, "penalty") ? MS_TURN_FIT_PENALTY : MS_TURN_FIT_BIASED;
+        if ((s = ms_ckpt_extra(&h, "early_stop")))
+            early = atoi(s);
+        if ((s = ms_ckpt_extra(&h, "run")))
+            run = atoi(s);
+    } else if (run) {
+        /* the preset first, explicit flags of the same run override it */
+        common_opts c2;
+        common_defaults(&c2);
+        apply_preset(&c2.set, &presets[run - 1]);
+        for (int i = 1; i < argc; i++) {
+            if (!strcmp(argv[i], "--run") || !strcmp(argv[i], "--bias") || !strcmp(argv[i], "--fitness")) {
+                i++;
+                continue;
+            }
+            if (parse_common(argc, argv, &i, &c2) == 1 && !strcmp(argv[i], "--early-stop"))
+                continue;
+        }
+        c.set = c2.set;
+        if (!bias_given)
+            b1 = presets[run - 1].b1;
+    }
+    turn_app ta;
+    ms_turn_opts to;
+    ms_turn_opts_default(&to);
+    to.early_stop = early != 0;
+    if (!ms_prob_turn_init(&ta.t, g_vehicle, &to, kind, b1)) {
+        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
+        return 1;
+    }
+    ta.preset = run;
+    app a;
+    memset(&a, 0, sizeof a);
+    a.name = "turn";
+    ms_prob_turn_problem(&ta.t, &a.prob);
+    a.gene_name = ms_turn_gene_name;
+    a.report = turn_report;
+    a.ctx = &ta;
+    add_extra(&a, "run", "%d", run);
+    add_extra(&a, "bias", "%.17g", b1);
+    add_extra(&a, "fitness", "%s", kind == MS_TURN_FIT_PENALTY ? "penalty" : "biased");
+    add_extra(&a, "early_stop", "%d", early);
+    if (kind == MS_TURN_FIT_PENALTY && !c.resume_dir)
+        c.set.use_avg_target = c.set.use_best_target = false; /* eq. 4.6 is positive: the J targets do not apply */
+    char dflt[64];
+    snprintf(dflt, sizeof dflt, "build/steeropt-turn%s%.0d", run ? "-run" : "", run);
+    return run_ga(&a, &c, dflt);
+}
+
+/* ---- dlc ------------------------------------------------------------------ */
+
+static int parse_angles(const char *opt, const char *s, int32_t mdeg[8])
+{
+    if (!s)
+        return bad_value(opt, s, "8 comma-separated degrees L1,L2,L3,L4,R1,R2,R3,R4");
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL, *tok = strtok_r(buf, ",", &save);
+    int n = 0;
+    for (; tok && n < 8; tok = strtok_r(NULL, ",", &save), n++) {
+        char *end;
+        const double d = strtod(tok, &end);
+        if (*end || end == tok || !isfinite(d) || fabs(d) > 60.0)
+            return bad_value(opt, s, "8 comma-separated degrees in [-60, 60], L1..L4,R1..R4 thesis signs");
+        mdeg[n] = (int32_t)lround(d * 1000.0);
+    }
+    if (n != 8 || tok)
+        return bad_value(opt, s, "exactly 8 comma-separated degrees L1,L2,L3,L4,R1,R2,R3,R4");
+    return 0;
+}
+
+typedef struct {
+    ms_prob_dlc d;
+} dlc_app;
+
+static int dlc_report(app *a, const ms_ga *ga, const char *dir)
+{
+    dlc_app *da = a->ctx;
+    const double *best = ms_ga_genes(ga, 0);
+    const size_t cap = (size_t)(da->d.opts.duration_s / 0.01) + 8u;
+    ms_trace_sample *buf = malloc(cap * sizeof *buf);
+    if (!buf)
+        return -1;
+    ms_trace tr;
+    ms_trace_init(&tr, buf, cap, 0.01, 4);
+    ms_dlc_result r;
+    ms_dlc_opts full = da->d.opts;
+    full.stop_after_course = false; /* the report shows the whole run */
+    ms_prob_dlc rep = da->d;
+    rep.opts = full;
+    const ms_dlc_status st = ms_prob_dlc_simulate(&rep, best, &tr, &r);
+    printf("dlc_status=%s\n", ms_dlc_status_name(st));
+    printf("cost_mm=%.3f\npassed=%d\n", r.cost_mm, r.passed ? 1 : 0);
+    printf("max_steer_pct=%.2f\nmin_speed_kmh=%.3f\nmax_throttle_pct=%.2f\n", r.max_steer_pct, r.min_speed_kmh,
+           r.max_throttle_pct);
+    printf("max_lat_acc_g=%.4f\nmax_yaw_rate_dps=%.3f\nmax_roll_deg=%.3f\n", r.max_lat_acc_g, r.max_yaw_rate_dps,
+           r.max_roll_deg);
+    printf("min_fz_n=%.1f\nmin_fz_wheel=%c%d\nlift_off=%d\nmax_slip_deg=%.3f\n", r.min_fz_n,
+           (r.min_fz_wheel % 2) ? 'R' : 'L', r.min_fz_wheel / 2 + 1, r.lift_off ? 1 : 0, r.max_slip_deg);
+    ms_lane_params lp;
+    ms_prob_dlc_params(best, &lp);
+    double arr[MS_LANE_N_PARAMS];
+    ms_lane_params_to_array(&lp, arr);
+    printf("best_params=%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", arr[0], arr[1], arr[2], arr[3], arr[4], arr[5],
+           arr[6], arr[7]);
+    int rc = 0;
+    char path[1100], err[256];
+    path_in(path, sizeof path, dir, "best_params.txt");
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fprintf(f, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 (steersim dlc --params)\n");
+        fprintf(f, "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", arr[0], arr[1], arr[2], arr[3], arr[4], arr[5],
+                arr[6], arr[7]);
+        if (fclose(f))
+            rc = -1;
+    } else {
+        rc = -1;
+    }
+    printf("best_params_file=%s\n", path);
+    path_in(path, sizeof path, dir, "dlc.svg");
+    if (ms_plot_dlc_svg(path, &tr, &r, da->d.vp, "best individual: double lane change", err, sizeof err)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, err);
+        rc = -1;
+    }
+    printf("dlc_svg=%s\n", path);
+    printf("\nlane change at %.0f km/h: cost %.1f mm (%s), max steering %.1f %%, max lat. acc. %.3f g, "
+           "min Fz %.0f N\nplots: %s/fitness.svg %s/dlc.svg\n",
+           da->d.opts.speed_mps * 3.6, r.cost_mm, r.passed ? "clean pass" : "not clean", r.max_steer_pct,
+           r.max_lat_acc_g, r.min_fz_n, dir, dir);
+    free(buf);
+    return rc;
+}
+
+static int cmd_dlc(int argc, char **argv)
+{
+    common_opts c;
+    common_defaults(&c);
+    /* lane-change GA settings of METHOD.md 5 */
+    c.set.use_avg_target = false;
+    c.set.use_best_target = true;
+    c.set.best_target = 0.0;
+    int32_t mdeg[8];
+    memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const int r = parse_common(argc, argv, &i, &c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0)
+            continue;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
+                   "Tune eq. 5.1 (7 genes, b1 = 3.25 s) until the vehicle passes the NATO double lane\n"
+                   "change at 80 km/h with the given maximum angles (default: the thesis's lane-change\n"
+                   "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n%s",
+                   common_help);
+            return 0;
+        } else if (!strcmp(o, "--angles")) {
+            if (parse_angles(o, v, mdeg))
+                return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--config")) {
+            if (v && !strcmp(v, "original")) {
+                memcpy(mdeg, ms_maxangles_original.thesis_mdeg, sizeof mdeg);
+            } else {
+                ms_maxangles ma;
+                char err[512];
+                if (!v || ms_cfgfile_load(v, &ma, err, sizeof err)) {
+                    fprintf(stderr, "steeropt: --config: %s\n", v ? err : "missing value");
+                    return USAGE_ERR;
+                }
+                if (ma.n_axles != 4) {
+                    fprintf(stderr, "steeropt: --config %s: %u axles (allowed: 4)\n", v, ma.n_axles);
+                    return USAGE_ERR;
+                }
+                memcpy(mdeg, ma.thesis_mdeg, sizeof mdeg);
+            }
+            c.ga_flags_given = 1;
+            i++;
+        } else {
+            fprintf(stderr, "steeropt dlc: unknown option '%s' (see --help)\n", o);
+            return USAGE_ERR;
+        }
+    }
+    if (c.resume_dir) {
+        ms_ckpt_header h;
+        const int r = resume_header(&c, "dlc", &h);
+        if (r)
+            return r;
+        const char *s = ms_ckpt_extra(&h, "angles_deg");
+        if (!s || parse_angles("checkpoint angles_deg", s, mdeg))
+            return 1;
+    }
+    dlc_app da;
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.stop_after_course = true; /* the cost is complete once every corner has left the course */
+    if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg)) {
+        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
+        return 1;
+    }
+    app a;
+    memset(&a, 0, sizeof a);
+    a.name = "dlc";
+    ms_prob_dlc_problem(&da.d, &a.prob);
+    a.gene_name = ms_dlc_gene_name;
+    a.report = dlc_report;
+    a.ctx = &da;
+    add_extra(&a, "angles_deg", "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", mdeg[0] / 1000.0, mdeg[1] / 1000.0,
+              mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0, mdeg[5] / 1000.0, mdeg[6] / 1000.0,
+              mdeg[7] / 1000.0);
+    return run_ga(&a, &c, "build/steeropt-dlc");
+}
+
+/* ---- calibrate ------------------------------------------------------------ */
+
+typedef struct {
+    ms_prob_calib cal;
+    unsigned polish;
+} calib_app;
+
+static int calib_report(app *a, const ms_ga *ga, const char *dir)
+{
+    calib_app *ca = a->ctx;
+    double x[MS_CALIB_GENES], fig[MS_CALIB_FIGURES], f0, f1, cur[MS_CALIB_GENES], figc[MS_CALIB_FIGURES], fc;
+    const double *g = ms_ga_genes(ga, 0);
+    memcpy(x, g, sizeof x);
+    ms_prob_calib_figures(&ca->cal, x, fig, &f0);
+    if (ca->polish > 0) {
+        f1 = ms_prob_calib_polish(&ca->cal, g, ca->polish, x);
+        if (!(f1 > f0))
+            memcpy(x, g, sizeof x);
+    }
+    ms_prob_calib_figures(&ca->cal, x, fig, &f1);
+    ms_prob_calib_current(&ca->cal, cur);
+    ms_prob_calib_figures(&ca->cal, cur, figc, &fc);
+    printf("ga_fitness=%.6g\npolished_fitness=%.6g\nstart_fitness=%.6g\n", f0, f1, fc);
+    for (unsigned k = 0; k < MS_CALIB_GENES; k++)
+        printf("calibrated_%s=%.6g\nstart_%s=%.6g\n", ms_calib_gene_name(k), x[k], ms_calib_gene_name(k), cur[k]);
+    printf("\n%-16s %12s %12s %12s %12s\n", "figure", "target", "calibrated", "residual", "built-in");
+    for (unsigned i = 0; i < MS_CALIB_FIGURES; i++) {
+        printf("%s=%.6g\nresidual_%s=%.6g\n", ms_calib_figure_name(i), fig[i], ms_calib_figure_name(i),
+               fig[i] - ms_calib_target[i]);
+    }
+    for (unsigned i = 0; i < MS_CALIB_FIGURES; i++)
+        printf("%-16s %12.4f %12.4f %12.4f %12.4f\n", ms_calib_figure_name(i), ms_calib_target[i], fig[i],
+               fig[i] - ms_calib_target[i], figc[i]);
+    char path[1100];
+    path_in(path, sizeof path, dir, "calibrated.txt");
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    fprintf(f, "# steeropt calibrate: fitted parameters of the reference 8x8 (METHOD.md 1.1)\n");
+    for (unsigned k = 0; k < MS_CALIB_GENES; k++)
+        fprintf(f, "%s = %.6g\n", ms_calib_gene_name(k), x[k]);
+    for (unsigned i = 0; i < MS_CALIB_FIGURES; i++)
+        fprintf(f, "# %s = %.6g (target %.6g, residual %.3g)\n", ms_calib_figure_name(i), fig[i],
+                ms_calib_target[i], fig[i] - ms_calib_target[i]);
+    printf("calibrated_file=%s\n", path);
+    return fclose(f) ? -1 : 0;
+}
+
+static int cmd_calibrate(int argc, char **argv)
+{
+    common_opts c;
+    common_defaults(&c);
+    c.set.use_avg_target = false;
+    c.set.use_best_target = false;
+    c.set.selection = MS_GA_SEL_TOURNAMENT;
+    c.set.mating = MS_GA_MATE_SBX;
+    c.set.mutation = MS_GA_MUT_POLYNOMIAL;
+    c.set.max_gen = 30;
+    c.set.stall_gen = 15;
+    calib_app ca;
+    ca.polish = 60;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const int r = parse_common(argc, argv, &i, &c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0)
+            continue;
+        unsigned long long u;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: steeropt calibrate [--polish N] [options]\n"
+                   "Fit the reference vehicle's unknown parameters (track, tire cornering-stiffness\n"
+                   "scale, CoG height, roll stiffness) so that the original configuration reproduces\n"
+                   "METHOD.md 1.1 (7432.84 mm, 4.6 deg, 0.202 g, 3.658 deg).  Defaults: tournament,\n"
+                   "sbx, polynomial, 30 generations, then N (default 60) Nelder-Mead turn runs.\n%s",
+                   common_help);
+            return 0;
+        } else if (!strcmp(o, "--polish")) {
+            if (parse_u(o, v, 0, 100000, &u))
+                return USAGE_ERR;
+            ca.polish = (unsigned)u;
+            i++;
+        } else {
+            fprintf(stderr, "steeropt calibrate: unknown option '%s' (see --help)\n", o);
+            return USAGE_ERR;
+        }
+    }
+    if (c.resume_dir) {
+        ms_ckpt_header h;
+        const int r = resume_header(&c, "calibrate", &h);
+        if (r)
+            return r;
+    }
+    ms_turn_opts to;
+    ms_turn_opts_default(&to);
+    if (!ms_prob_calib_init(&ca.cal, g_vehicle, &to)) {
+        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
+        return 1;
+    }
+    app a;
+    memset(&a, 0, sizeof a);
+    a.name = "calibrate";
+    ms_prob_calib_problem(&ca.cal, &a.prob);
+    a.gene_name = ms_calib_gene_name;
+    a.report = calib_report;
+    a.ctx = &ca;
+    return run_ga(&a, &c, "build/steeropt-calibrate");
+}
+
+/* ---- sphere (synthetic) --------------------------------------------------- */
+
+typedef struct {
+    unsigned delay_us;
+    double lo[8], hi[8], grid[8];
+} sphere_app;
+
+static const char *sphere_gene_name(unsigned k)
+{
+    static const char *const n[8] = {"x1", "x2", "x3", "x4", "x5", "x6", "x7", "x8"};
+    return k < 8 ? n[k] : "?";
+}
+
+static int sphere_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
+{
+    (void)seed;
+    const sphere_app *s = ctx;
+    double f = 0.0;
+    for (int k = 0; k < 8; k++)
+        f -= (g[k] - 1.0 - 0.5 * k) * (g[k] - 1.0 - 0.5 * k);
+    if (s->delay_us) {
+        struct timespec ts = {(time_t)(s->delay_us / 1000000u), (long)(s->delay_us % 1000000u) * 1000L};
+        nanosleep(&ts, NULL);
+    }
+    out->fitness = f;
+    out->violation = 0.0;
+    return 0;
+}
+
+static int cmd_sphere(int argc, char **argv)
+{
+    common_opts c;
+    common_defaults(&c);
+    c.set.use_avg_target = false;
+    c.set.use_best_target = false;
+    sphere_app sa;
+    memset(&sa, 0, sizeof sa);
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const int r = parse_common(argc, argv, &i, &c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0)
+            continue;
+        unsigned long long u;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: steeropt sphere [--eval-delay-us N] [options]\n"
+                   "A synthetic 8-gene problem (maximise -sum (x_k - 1 - k/2)^2 on [-5, 5], 0.01 grid)\n"
+                   "for tests and engine benchmarks; --eval-delay-us makes each evaluation sleep.\n%s",
+                   common_help);
+            return 0;
+        } else if (!strcmp(o, "--eval-delay-us")) {
+            if (parse_u(o, v, 0, 10000000, &u))
+                return USAGE_ERR;
+            sa.delay_us = (unsigned)u;
+            i++;
+        } else {
+            fprintf(stderr, "steeropt sphere: unknown option '%s' (see --help)\n", o);
+            return USAGE_ERR;
+        }
+    }
+    if (c.resume_dir) {
+        ms_ckpt_header h;
+        const int r = resume_header(&c, "sphere", &h);
+        if (r)
+            return r;
+        const char *s = ms_ckpt_extra(&h, "eval_delay_us");
+        if (s)
+            sa.delay_us = (unsigned)strtoul(s, NULL, 10);
+    }
+    for (int k = 0; k < 8; k++) {
+        sa.lo[k] = -5.0;
+        sa.hi[k] = 5.0;
+        sa.grid[k] = 0.01;
+    }
+    app a;
+    memset(&a, 0, sizeof a);
+    a.name = "sphere";
+    a.prob.n_genes = 8;
+    a.prob.lo = sa.lo;
+    a.prob.hi = sa.hi;
+    a.prob.grid = sa.grid;
+    a.prob.eval = sphere_eval;
+    a.prob.ctx = &sa;
+    a.gene_name = sphere_gene_name;
+    a.ctx = &sa;
+    add_extra(&a, "eval_delay_us", "%u", sa.delay_us);
+    return run_ga(&a, &c, "build/steeropt-sphere");
+}
+
+/* ---- main ----------------------------------------------------------------- */
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: steeropt COMMAND [options]\n"
+               "commands:\n"
+               "  turn       optimise the 8 maximum angles for the steady turn (--run 1..6: Table 4.4)\n"
+               "  dlc        tune the lane-change steering function for given maximum angles\n"
+               "  calibrate  fit the reference vehicle's unknowns to METHOD.md 1.1\n"
+               "  sphere     synthetic problem (tests, engine benchmark)\n"
+               "run 'steeropt COMMAND --help' for the options of a command\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return USAGE_ERR;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        usage(stdout);
+        return 0;
+    }
+    int rc;
+    if (!strcmp(argv[1], "turn"))
+        rc = cmd_turn(argc - 1, argv + 1);
+    else if (!strcmp(argv[1], "dlc"))
+        rc = cmd_dlc(argc - 1, argv + 1);
+    else if (!strcmp(argv[1], "calibrate"))
+        rc = cmd_calibrate(argc - 1, argv + 1);
+    else if (!strcmp(argv[1], "sphere"))
+        rc = cmd_sphere(argc - 1, argv + 1);
+    else {
+        fprintf(stderr, "steeropt: unknown command '%s' (allowed: turn, dlc, calibrate, sphere)\n", argv[1]);
+        return USAGE_ERR;
+    }
+    fflush(stdout);
+    return rc;
+}
