@@ -1,13 +1,16 @@
 # tests/core/steer_tests.mk - tests, golden vectors, float-free check and
 # benchmark of the fixed-point steering path (core/steer.mk).
+# The steering tests link the three steering objects directly (not all of
+# libmscore.a): they depend on nothing else in core/.
+STEER_CORE_OBJS := $(call obj,core/ms_fixed.c core/ms_config.c core/ms_steer.c)
 STEER_TEST_BINS := $(BUILD)/tests/test_fixed $(BUILD)/tests/test_config \
                    $(BUILD)/tests/test_steer
 TESTS += $(STEER_TEST_BINS)
 TESTS_M32 += $(STEER_TEST_BINS)
 
-$(BUILD)/tests/test_fixed: $(call obj,tests/core/test_fixed.c) $(LIBCORE)
+$(BUILD)/tests/test_fixed: $(call obj,tests/core/test_fixed.c) $(STEER_CORE_OBJS)
 	$(LINK)
-$(BUILD)/tests/test_config: $(call obj,tests/core/test_config.c) $(LIBCORE)
+$(BUILD)/tests/test_config: $(call obj,tests/core/test_config.c) $(STEER_CORE_OBJS)
 	$(LINK)
-$(BUILD)/tests/test_steer: $(call obj,tests/core/test_steer.c) $(LIBCORE)
+$(BUILD)/tests/test_steer: $(call obj,tests/core/test_steer.c) $(STEER_CORE_OBJS)
 	$(LINK)
