@@ -33,6 +33,9 @@ ECU_PROD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_board.c targets/ecu/ecu_main.c \
 ECU_GOLD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_semihost.c targets/ecu/ecu_golden_main.c \
                  tests/golden/golden_steer.c tests/golden/golden_codec.c $(ECU_CORE_SRCS)
 
+ECU_BENCH_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_semihost.c targets/ecu/ecu_bench_main.c \
+                  $(ECU_CORE_SRCS)
+
 ecu_obj = $(patsubst %.c,$(ECU_BUILD)/$(1)/obj/%.o,$(2))
 
 define ECU_CPU_RULES
@@ -59,20 +62,34 @@ $(ECU_BUILD)/golden_m3.elf: $(call ecu_obj,m3,$(ECU_GOLD_SRCS)) targets/ecu/mem_
 $(ECU_BUILD)/golden_m4f.elf: $(call ecu_obj,m4f,$(ECU_GOLD_SRCS)) targets/ecu/mem_mps2_an386.ld $(ECU_LDS_DEPS)
 	$(call ECU_LINK,m4f,mem_mps2_an386.ld)
 
-ECU_PROD_IMAGES := $(ECU_BUILD)/ecu_m3.elf $(ECU_BUILD)/ecu_m4f.elf $(ECU_BUILD)/ecu_stm32f407.elf
-ECU_GOLD_IMAGES := $(ECU_BUILD)/golden_m3.elf $(ECU_BUILD)/golden_m4f.elf
+# Emulated instruction counts (tests/ecu/ecu_bench.sh runs them under qemu -icount).
+$(ECU_BUILD)/bench_m3.elf: $(call ecu_obj,m3,$(ECU_BENCH_SRCS)) targets/ecu/mem_mps2_an385.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m3,mem_mps2_an385.ld)
+$(ECU_BUILD)/bench_m4f.elf: $(call ecu_obj,m4f,$(ECU_BENCH_SRCS)) targets/ecu/mem_mps2_an386.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m4f,mem_mps2_an386.ld)
 
-.PHONY: ecu-check-tools ecu-images ecu-golden
+ECU_PROD_IMAGES := $(ECU_BUILD)/ecu_m3.elf $(ECU_BUILD)/ecu_m4f.elf $(ECU_BUILD)/ecu_stm32f407.elf
+# The harness needs the golden emitters of the core and the codec.
+ECU_GOLD_READY := $(and $(wildcard tests/golden/golden_steer.c),$(wildcard tests/golden/golden_codec.c))
+ECU_GOLD_IMAGES := $(if $(ECU_GOLD_READY),$(ECU_BUILD)/golden_m3.elf $(ECU_BUILD)/golden_m4f.elf)
+ECU_BENCH_IMAGES := $(ECU_BUILD)/bench_m3.elf $(ECU_BUILD)/bench_m4f.elf
+
+.PHONY: ecu-check-tools ecu-images ecu-golden ecu-bench-images
 ecu-check-tools:
 	@command -v $(ECU_CC) >/dev/null 2>&1 || { echo "make ecu: $(ECU_CC) not found;" \
 	  "install Debian's gcc-arm-none-eabi (apt-get install gcc-arm-none-eabi)" >&2; exit 1; }
 ecu-images: ecu-check-tools
 	@$(MAKE) --no-print-directory $(ECU_PROD_IMAGES) $(ECU_GOLD_IMAGES)
 ecu-golden: ecu-check-tools
+	@test -n "$(ECU_GOLD_IMAGES)" || { echo "make ecu-golden: tests/golden/golden_{steer,codec}.c missing" >&2; exit 1; }
 	@$(MAKE) --no-print-directory $(ECU_GOLD_IMAGES)
+
+ecu-bench-images: ecu-check-tools
+	@$(MAKE) --no-print-directory $(ECU_BENCH_IMAGES)
 
 # `ecu` is declared phony by the top-level Makefile.
 ecu: ecu-images
+	@test -n "$(ECU_GOLD_IMAGES)" || echo "make ecu: golden harness not built (tests/golden/golden_{steer,codec}.c missing)"
 	@for i in $(ECU_PROD_IMAGES); do sh tests/ecu/check_image.sh production $$i || exit 1; done
 	@for i in $(ECU_GOLD_IMAGES); do sh tests/ecu/check_image.sh test $$i || exit 1; done
 	@arm-none-eabi-size $(ECU_PROD_IMAGES) $(ECU_GOLD_IMAGES)

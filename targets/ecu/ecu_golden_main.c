@@ -28,20 +28,14 @@
 #endif
 
 static unsigned n_lines;
-static char linebuf[512];
 
-/* Emitter callback: one line, newline added here (the host tool does the same). */
+/* Emitter callback: the line, then the newline the host tool also appends
+ * (two semihosting calls: no line buffer, so no length limit). */
 static void emit_line(void *ctx, const char *line)
 {
     (void)ctx;
-    size_t i = 0;
-    while (line[i] != '\0' && i + 2u < sizeof linebuf) {
-        linebuf[i] = line[i];
-        ++i;
-    }
-    linebuf[i++] = '\n';
-    linebuf[i] = '\0';
-    ecu_semihost_write0(linebuf);
+    ecu_semihost_write0(line);
+    ecu_semihost_write0("\n");
     n_lines++;
 }
 

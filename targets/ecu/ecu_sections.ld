@@ -3,7 +3,7 @@
  * Included by a memory file (mem_*.ld) that defines the FLASH and RAM regions
  * and ECU_STACK_SIZE.  Code and constants stay in FLASH; .data is linked in RAM
  * with its initial values stored in FLASH (copied by Reset_Handler); .bss is
- * zeroed; the main stack sits at the top of RAM below _estack.  There is no heap
+ * zeroed; the main stack sits at the bottom of RAM (_estack is its top).  No heap
  * (no malloc in the images; the symbol check enforces it), so no `end`/`__end__`.
  */
 ENTRY(Reset_Handler)
@@ -24,6 +24,19 @@ SECTIONS
         *(.ARM.exidx* .gnu.linkonce.armexidx.*)
     } > FLASH
 
+    /* The main stack at the bottom of RAM, below .data/.bss: an overflow runs
+     * off the start of RAM and faults instead of silently corrupting the
+     * node's state.  Its own section, so arm-none-eabi-size counts it and the
+     * link fails if stack + data + bss do not fit. */
+    .stack (NOLOAD) :
+    {
+        . = ALIGN(8);
+        _sstack = .;
+        . = . + ECU_STACK_SIZE;
+        . = ALIGN(8);
+        _estack = .;
+    } > RAM
+
     .data :
     {
         . = ALIGN(4);
@@ -41,17 +54,6 @@ SECTIONS
         *(.bss .bss.* COMMON)
         . = ALIGN(4);
         _ebss = .;
-    } > RAM
-
-    /* The stack gets its own section so arm-none-eabi-size counts it in RAM
-     * and the link fails if data + bss + stack do not fit. */
-    .stack (NOLOAD) :
-    {
-        . = ALIGN(8);
-        _sstack = .;
-        . = . + ECU_STACK_SIZE;
-        . = ALIGN(8);
-        _estack = .;
     } > RAM
 
     /DISCARD/ : { *(.comment) *(.ARM.attributes.discard) }

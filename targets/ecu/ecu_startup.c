@@ -93,13 +93,15 @@ void Reset_Handler(void)
     ECU_SCB_CPACR |= 0xFu << 20;
     ecu_dsb_isb();
 #endif
-    /* .data: copy initial values from flash (LMA) to RAM (VMA). */
-    const uint32_t *src = _sidata;
-    for (uint32_t *dst = _sdata; dst < _edata; ++dst, ++src)
-        *dst = *src;
-    /* .bss: zero. */
-    for (uint32_t *dst = _sbss; dst < _ebss; ++dst)
-        *dst = 0u;
+    /* .data: copy initial values from flash (LMA) to RAM (VMA); .bss: zero.
+     * Sizes come from linker symbols of different "objects", so they are
+     * computed as addresses, not by comparing pointers. */
+    const uintptr_t data_words = ((uintptr_t)_edata - (uintptr_t)_sdata) / 4u;
+    for (uintptr_t i = 0; i < data_words; ++i)
+        _sdata[i] = _sidata[i];
+    const uintptr_t bss_words = ((uintptr_t)_ebss - (uintptr_t)_sbss) / 4u;
+    for (uintptr_t i = 0; i < bss_words; ++i)
+        _sbss[i] = 0u;
     (void)main();
     for (;;)
         ecu_wfi();

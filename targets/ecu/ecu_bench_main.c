@@ -1,0 +1,155 @@
+/* ecu_bench_main.c - emulated cost of one steering step / one node period.
+ *
+ * Run under QEMU with `-icount shift=0`: the virtual clock then advances
+ * exactly 1 ns per executed guest instruction, and SysTick (25 MHz on the MPS2
+ * boards) counts it down, so counts * 40 / N = guest instructions per call.
+ * This is an instruction count of the emulated code, not a cycle count: QEMU
+ * models neither pipeline, flash wait states nor bus contention.
+ *
+ * Prints "ecu_<what>_insns_<cpu>=<n>" lines through semihosting and exits 0.
+ */
+#include <stdint.h>
+
+#include "ecu_cm.h"
+#include "ecu_semihost.h"
+#include "ms_config.h"
+#include "ms_node.h"
+#include "ms_proto.h"
+#include "ms_steer.h"
+
+#if defined(__ARM_FP)
+#define ECU_BENCH_CPU "m4f"
+#else
+#define ECU_BENCH_CPU "m3"
+#endif
+#define N_CALLS 1000u
+#define NS_PER_SYSTICK_COUNT 40u   /* 25 MHz */
+
+static ms_steer core;
+static ms_node node;
+
+static void put_kv(const char *key, uint32_t v)
+{
+    char buf[96];
+    unsigned i = 0;
+    for (const char *p = "ecu_"; *p; ++p) buf[i++] = *p;
+    for (const char *p = key; *p && i < 60u; ++p) buf[i++] = *p;
+    for (const char *p = "_insns_" ECU_BENCH_CPU "="; *p; ++p) buf[i++] = *p;
+    char dig[11];
+    unsigned n = 0;
+    do {
+        dig[n++] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v != 0u && n < sizeof dig);
+    while (n > 0u)
+        buf[i++] = dig[--n];
+    buf[i++] = '\n';
+    buf[i] = '\0';
+    ecu_semihost_write0(buf);
+}
+
+static void counter_start(void)
+{
+    ECU_SYST_CSR = 0u;
+    ECU_SYST_RVR = ECU_SYST_MAX_RELOAD;
+    ECU_SYST_CVR = 0u;
+    ECU_SYST_CSR = ECU_SYST_CSR_CLKSOURCE | ECU_SYST_CSR_ENABLE;   /* no interrupt */
+    /* The write above zeroed the counter; it loads RVR on its next clock. */
+    for (uint32_t i = 0; i < 1000000u && ECU_SYST_CVR == 0u; ++i) {
+    }
+}
+
+/* 2 * n + a few instructions: subs + bne per iteration. */
+static void known_loop(uint32_t n)
+{
+    __asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+static uint32_t counter_read(void) { return ECU_SYST_MAX_RELOAD - ECU_SYST_CVR; }
+
+/* A demand sweeping left and right, fresh every step, at 20 km/h (rear axles active). */
+static ms_q29_t demand_at(uint32_t k)
+{
+    const int32_t phase = (int32_t)(k % 200u) - 100;   /* -100..99 */
+    return (ms_q29_t)(phase * (MS_Q29_ONE / 128));      /* within [-0.79, 0.77] */
+}
+
+int main(void)
+{
+    const ms_steer_params *par = &ms_steer_params_default;
+    if (ms_steer_init(&core, &ms_cfg_original, par) != MS_STEER_OK ||
+        ms_node_init(&node, &ms_cfg_original, par, &ms_node_cfg_default) != MS_NODE_OK) {
+        ecu_semihost_write0("ecu_bench: init failed\n");
+        ecu_semihost_exit(1);
+    }
+    ms_steer_output out;
+    const ms_q16_t speed = (ms_q16_t)(20 * MS_Q16_ONE / 36 * 10);   /* 5.55 m/s */
+    volatile uint32_t sink = 0;
+
+    uint32_t c0;
+    /* Calibration: without -icount the virtual clock follows the host's and
+     * the figures below would mean nothing. */
+    counter_start();
+    uint32_t cal = counter_read();
+    known_loop(100000u);
+    cal = (counter_read() - cal) * NS_PER_SYSTICK_COUNT;
+    if (cal < 198000u || cal > 202000u) {
+        ecu_semihost_write0("ecu_bench: calibration loop off (run under qemu -icount shift=0)\n");
+        ecu_semihost_exit(2);
+    }
+
+    /* Loop overhead alone, to subtract. */
+    counter_start();
+    c0 = counter_read();
+    for (uint32_t k = 0; k < N_CALLS; ++k)
+        sink += (uint32_t)demand_at(k);
+    const uint32_t overhead = counter_read() - c0;
+
+    counter_start();
+    c0 = counter_read();
+    for (uint32_t k = 0; k < N_CALLS; ++k) {
+        const uint32_t now = (k + 1u) * par->step_us;
+        const ms_steer_input in = { MS_DEMAND_FRACTION, demand_at(k), now, true, speed, now,
+                                    MS_MAP_ACKERMANN };
+        sink += ms_steer_step(&core, &in, now, &out);
+    }
+    const uint32_t steer = counter_read() - c0;
+
+    /* One node period: a demand and a speed frame in (E2E + decode), one step,
+     * the command/status/heartbeat frames out (encode + E2E protect). */
+    static ms_can_frame fd[N_CALLS / 10u], fs[N_CALLS / 10u];
+    ms_can_frame tx[MS_NODE_MAX_TX];
+    uint32_t node_counts = 0;
+    for (uint32_t rep = 0; rep < 10u; ++rep) {
+        const uint32_t base = rep * (N_CALLS / 10u);
+        for (uint32_t k = 0; k < N_CALLS / 10u; ++k) {   /* frames prepared outside the timing */
+            const ms_msg_demand d = { MS_DEMAND_FRACTION, MS_MAP_ACKERMANN, demand_at(base + k),
+                                      (uint16_t)(base + k) };
+            const ms_msg_speed s = { true, speed, (uint16_t)(base + k) };
+            (void)ms_proto_encode_demand(&d, (uint8_t)((base + k) & 0xFu), &fd[k]);
+            (void)ms_proto_encode_speed(&s, (uint8_t)((base + k) & 0xFu), &fs[k]);
+        }
+        counter_start();
+        c0 = counter_read();
+        for (uint32_t k = 0; k < N_CALLS / 10u; ++k) {
+            const uint32_t now = (base + k + 1u) * par->step_us;
+            (void)ms_node_rx(&node, &fd[k], now);
+            (void)ms_node_rx(&node, &fs[k], now);
+            sink += (uint32_t)ms_node_step(&node, now, tx);
+        }
+        node_counts += counter_read() - c0;
+    }
+    (void)sink;
+    ECU_SYST_CSR = 0u;
+
+    const uint32_t ov_per_call = overhead * NS_PER_SYSTICK_COUNT / N_CALLS;
+    put_kv("steer_step", steer * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
+    put_kv("node_period", node_counts * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
+    const ms_node_counters *cnt = ms_node_counts(&node);
+    /* The node must really have been active (frames accepted), or the figure is meaningless. */
+    if (cnt->demand_used < N_CALLS - 1u || cnt->speed_used < N_CALLS - 1u) {
+        ecu_semihost_write0("ecu_bench: node rejected the bench frames\n");
+        ecu_semihost_exit(1);
+    }
+    ecu_semihost_exit(0);
+}

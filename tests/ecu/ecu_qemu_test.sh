@@ -1,0 +1,119 @@
+#!/bin/bash
+# ecu_qemu_test.sh - the ECU target end to end (run from the repository root by
+# tests/run_tests.sh; output protocol PASS/FAIL/SKIPPED, one line per check):
+#   1. `make ecu`: cross-build every image, image checks (check_image.sh), sizes;
+#   2. the image check itself rejects soft-float, malloc and (M4F) FP instructions;
+#   3. golden_m3.elf under qemu-system-arm -M mps2-an385 and golden_m4f.elf under
+#      mps2-an386: each emitter section must equal the committed host output byte
+#      for byte, every self-check of the harness must pass, exit status 0.
+# Needs arm-none-eabi-gcc and qemu-system-arm (.ci/run installs both); SKIPPED otherwise.
+set -u
+cd "$(dirname "$0")/../.." || exit 2
+tmp=$(mktemp -d) || exit 2
+trap 'rm -rf "$tmp"' EXIT
+QEMU_TIMEOUT=${ECU_QEMU_TIMEOUT:-120}   # a faulting image may hang: never wait longer
+
+if ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+  echo "SKIPPED ecu_build: arm-none-eabi-gcc not installed (apt-get install gcc-arm-none-eabi)"
+  echo "SKIPPED ecu_qemu_golden: needs the cross compiler and qemu-system-arm"
+  exit 0
+fi
+
+# 1. make ecu
+if make --no-print-directory ecu > "$tmp/build.log" 2>&1; then
+  echo "PASS ecu_build"
+else
+  echo "FAIL ecu_build: make ecu failed:"; tail -n 30 "$tmp/build.log"
+  exit 1
+fi
+grep -E '^image-check (OK|FAIL)' "$tmp/build.log" | while read -r _ verdict img rest; do
+  name=$(basename "$img" .elf)
+  if [ "$verdict" = OK ]; then echo "PASS ecu_image_check_$name"; else echo "FAIL ecu_image_check_$name: $rest"; fi
+done
+grep -E '^(ecu|golden)_(flash|ram)_bytes_' "$tmp/build.log" | sed 's/^/# /'
+
+# 2. The checker must be able to fail: images that break each rule.
+rt="targets/ecu/ecu_startup.c targets/ecu/ecu_libc.c"
+m3="-mcpu=cortex-m3 -mthumb -mfloat-abi=soft"
+m4f="-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16"
+ld="-nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Ltargets/ecu"
+cat > "$tmp/float.c" <<'C'
+volatile float a = 3.0f, b = 7.0f, r;
+int main(void) { r = a / b; return 0; }
+C
+cat > "$tmp/heap.c" <<'C'
+#include <stddef.h>
+void *malloc(size_t n);
+static unsigned char pool[64];
+__attribute__((noinline)) void *malloc(size_t n) { return n <= sizeof pool ? pool : NULL; }
+volatile size_t want = 8;
+int main(void) { return malloc(want) == NULL; }
+C
+neg() { # name, cpu flags, linker script, source
+  if arm-none-eabi-gcc $2 -O2 -ffreestanding -Itargets/ecu $ld -T "$3" -o "$tmp/$1.elf" $rt "$4" -lgcc \
+       > "$tmp/$1.log" 2>&1; then
+    if sh tests/ecu/check_image.sh production "$tmp/$1.elf" > "$tmp/$1.chk"; then
+      echo "FAIL ecu_image_check_rejects_$1: the check accepted it: $(cat "$tmp/$1.chk")"
+    else
+      echo "PASS ecu_image_check_rejects_$1"
+    fi
+  else
+    echo "FAIL ecu_image_check_rejects_$1: could not build the bad image: $(head -n 5 "$tmp/$1.log")"
+  fi
+}
+neg softfloat_m3 "$m3" mem_mps2_an385.ld "$tmp/float.c"
+neg heap_m3 "$m3" mem_mps2_an385.ld "$tmp/heap.c"
+neg fpinsn_m4f "$m4f" mem_mps2_an386.ld "$tmp/float.c"
+
+# 3. Golden vectors under QEMU.
+if ! command -v qemu-system-arm >/dev/null 2>&1; then
+  echo "SKIPPED ecu_qemu_golden: qemu-system-arm not installed (apt-get install qemu-system-arm)"
+  exit 0
+fi
+if [ ! -f tests/golden/golden_steer.c ] || [ ! -f tests/golden/golden_codec.c ]; then
+  echo "SKIPPED ecu_qemu_golden: tests/golden/golden_{steer,codec}.c not present"
+  exit 0
+fi
+
+run_image() { # cpu machine qemu-cpu
+  cpu=$1; out="$tmp/out_$cpu.txt"; : > "$out"
+  timeout "$QEMU_TIMEOUT" qemu-system-arm -M "$2" -cpu "$3" -nographic -monitor none -serial none \
+    -chardev file,id=semi,path="$out" -semihosting-config enable=on,target=native,chardev=semi \
+    -kernel "build/ecu/golden_$cpu.elf" > "$tmp/qemu_$cpu.log" 2>&1
+  rc=$?
+  if [ "$rc" -eq 124 ]; then
+    echo "FAIL ecu_qemu_run_$cpu: no exit within ${QEMU_TIMEOUT}s (hung image?); last output: $(tail -n 2 "$out" | tr '\n' '|')"
+  elif grep -q '^@@ecu fault' "$out"; then
+    echo "FAIL ecu_qemu_run_$cpu: $(grep '^@@ecu fault' "$out" | head -n 1) (exception number)"
+  elif [ "$rc" -ne 0 ] && [ "$rc" -ne 1 ]; then
+    echo "FAIL ecu_qemu_run_$cpu: qemu exit status $rc: $(head -n 3 "$tmp/qemu_$cpu.log" | tr '\n' '|')"
+  else
+    echo "PASS ecu_qemu_run_$cpu"
+  fi
+  for sect in steer codec; do
+    ref="tests/golden/${sect}_golden.txt"
+    got="$tmp/${sect}_$cpu.txt"
+    if ! grep -qx "@@ecu end $sect" "$out"; then
+      echo "FAIL ecu_golden_${sect}_$cpu: section missing in the emulator output"
+      continue
+    fi
+    sed -n "/^@@ecu begin $sect\$/,/^@@ecu end $sect\$/p" "$out" | sed '1d;$d' > "$got"
+    if [ ! -f "$ref" ]; then
+      echo "FAIL ecu_golden_${sect}_$cpu: $ref missing"
+    elif cmp -s "$got" "$ref"; then
+      echo "PASS ecu_golden_${sect}_$cpu ($(wc -l < "$ref") lines bit-identical to the host)"
+    else
+      first=$(diff "$ref" "$got" | head -n 4 | tr '\n' '|')
+      echo "FAIL ecu_golden_${sect}_$cpu: differs from $ref ($(wc -l < "$got") vs $(wc -l < "$ref") lines): $first"
+    fi
+  done
+  n=0
+  while read -r _ _ name verdict; do
+    n=$((n + 1))
+    if [ "$verdict" = ok ]; then echo "PASS ecu_selfcheck_${cpu}_$name"
+    else echo "FAIL ecu_selfcheck_${cpu}_$name: $(grep "^@@ecu note $name" "$out" | head -n 1)"; fi
+  done < <(grep '^@@ecu check ' "$out")
+  [ "$n" -gt 0 ] || echo "FAIL ecu_selfcheck_$cpu: the harness printed no self-check"
+}
+run_image m3 mps2-an385 cortex-m3
+run_image m4f mps2-an386 cortex-m4
