@@ -1,0 +1,662 @@
+/* steerd - the real-time steering node on SocketCAN (docs/can.md).
+ *
+ * Receives MS_DriverDemand and MS_VehicleSpeed, checks them end to end, runs
+ * one steering-core step per cycle and sends the wheel commands, MS_Status
+ * and MS_Heartbeat.  Two ways to trigger a cycle:
+ *   --trigger period  fixed period on absolute deadlines (clock_nanosleep,
+ *                     TIMER_ABSTIME, CLOCK_MONOTONIC); the default;
+ *   --trigger rx      one step per received demand frame (lockstep with a
+ *                     plant), with a watchdog: after demand_timeout_us of
+ *                     silence the node steps every period on its own, so the
+ *                     core's supervision drives the safe state.
+ * All set-up (memory locking, scheduling, buffers) happens before the loop;
+ * the loop itself does not allocate.  `--can mem` runs the same loop on the
+ * in-memory bus with a built-in vehicle stimulus (no kernel CAN needed).
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <inttypes.h>
+#include <limits.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "linux/ms_hal_linux.h"
+#include "mem/ms_hal_mem.h"
+#include "ms_node.h"
+
+#define PERIOD_MIN_US 1000u       /* 1 kHz */
+#define PERIOD_MAX_US 1000000u
+#define LAT_MAX_US 100000u        /* 1 us bins up to 100 ms, then one overflow bin */
+#define MAX_RX_PER_CYCLE 256u     /* bounds one cycle's receive work */
+#define LOG_BUF_BYTES (1u << 20)
+
+typedef enum { TRIG_PERIOD = 0, TRIG_RX = 1 } trigger_mode;
+
+typedef struct {
+    const char *can;
+    uint32_t period_us;
+    trigger_mode trigger;
+    const char *config;
+    const char *log;
+    uint64_t cycles;              /* 0: until SIGINT/SIGTERM */
+    bool no_rt;
+    int priority;
+} options;
+
+static volatile sig_atomic_t g_stop;  /* set by the signal handler only */
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: steerd --can IFACE [options]\n"
+            "The multisteer real-time steering node (protocol: data/multisteer.dbc, docs/can.md).\n"
+            "\n"
+            "  --can IFACE         SocketCAN interface (e.g. vcan0), or 'mem' for the in-memory\n"
+            "                      bus with a built-in vehicle stimulus (no kernel CAN needed)\n"
+            "  --period-us N       cycle period, %u..%u us (default 10000 = 100 Hz);\n"
+            "                      also the core's step length\n"
+            "  --trigger MODE      'period' (fixed period, default) or 'rx' (one step per\n"
+            "                      received demand frame; watchdog steps after the timeout)\n"
+            "  --config FILE       steering configuration, key = value lines:\n"
+            "                        max_angles_mdeg = L1,..,L4,R1,..,R4  (thesis convention, mdeg)\n"
+            "                        demand_timeout_us, speed_timeout_us  (1000..10000000)\n"
+            "                        max_delta (1..15)  heartbeat_period_us (1000..10000000)\n"
+            "  --log FILE          one key=value line per sent wheel command (temp + rename at exit)\n"
+            "  --cycles N          stop after N steps (default 0: run until SIGINT/SIGTERM)\n"
+            "  --no-rt             do not try mlockall / SCHED_FIFO\n"
+            "  --priority N        SCHED_FIFO priority 1..99 (default 80)\n"
+            "  --help              this text\n"
+            "\n"
+            "At exit prints key=value counters (frames, E2E faults, overruns, latency) and a table.\n"
+            "Exit status: 0 after a clean stop, 1 on a runtime error, 2 on a usage error.\n",
+            PERIOD_MIN_US, PERIOD_MAX_US);
+}
+
+static int parse_u64(const char *field, const char *s, uint64_t lo, uint64_t hi, uint64_t *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long v = strtoull(s, &end, 10);
+    if (errno || end == s || *end || s[0] == '-' || v < lo || v > hi) {
+        fprintf(stderr, "steerd: %s: '%s' is not an integer in [%" PRIu64 ", %" PRIu64 "]\n", field, s, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+    *o = (options){ NULL, 10000u, TRIG_PERIOD, NULL, NULL, 0, false, 80 };
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        uint64_t v;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            exit(0);
+        }
+        if (!strcmp(a, "--no-rt")) {
+            o->no_rt = true;
+            continue;
+        }
+        if (i + 1 >= argc) {
+            fprintf(stderr, "steerd: %s: missing value (see --help)\n", a);
+            return -1;
+        }
+        const char *val = argv[++i];
+        if (!strcmp(a, "--can")) {
+            o->can = val;
+        } else if (!strcmp(a, "--period-us")) {
+            if (parse_u64("--period-us", val, PERIOD_MIN_US, PERIOD_MAX_US, &v))
+                return -1;
+            o->period_us = (uint32_t)v;
+        } else if (!strcmp(a, "--trigger")) {
+            if (!strcmp(val, "period"))
+                o->trigger = TRIG_PERIOD;
+            else if (!strcmp(val, "rx"))
+                o->trigger = TRIG_RX;
+            else {
+                fprintf(stderr, "steerd: --trigger: '%s' is not one of: period, rx\n", val);
+                return -1;
+            }
+        } else if (!strcmp(a, "--config")) {
+            o->config = val;
+        } else if (!strcmp(a, "--log")) {
+            o->log = val;
+        } else if (!strcmp(a, "--cycles")) {
+            if (parse_u64("--cycles", val, 0, UINT32_MAX, &v))
+                return -1;
+            o->cycles = v;
+        } else if (!strcmp(a, "--priority")) {
+            if (parse_u64("--priority", val, 1, 99, &v))
+                return -1;
+            o->priority = (int)v;
+        } else {
+            fprintf(stderr, "steerd: unknown option '%s' (see --help)\n", a);
+            return -1;
+        }
+    }
+    if (!o->can) {
+        fprintf(stderr, "steerd: --can IFACE is required (see --help)\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* Configuration file: key = value lines, '#' comments.  Unknown keys are errors. */
+static int load_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par, ms_node_cfg *ncfg)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "steerd: --config: cannot open '%s': %s\n", path, strerror(errno));
+        return -1;
+    }
+    char line[1024];
+    int lineno = 0, rc = 0;
+    while (rc == 0 && fgets(line, sizeof line, f)) {
+        lineno++;
+        char *hash = strchr(line, '#');
+        if (hash)
+            *hash = '\0';
+        char *eq = strchr(line, '=');
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '\0' || *p == '\n' || *p == '\r')
+            continue;
+        if (!eq) {
+            fprintf(stderr, "steerd: %s:%d: expected 'key = value'\n", path, lineno);
+            rc = -1;
+            break;
+        }
+        *eq = '\0';
+        char *key = p, *val = eq + 1;
+        for (char *e = key + strlen(key); e > key && (e[-1] == ' ' || e[-1] == '\t'); e--)
+            e[-1] = '\0';
+        while (*val == ' ' || *val == '\t')
+            val++;
+        for (char *e = val + strlen(val); e > val && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\n' || e[-1] == '\r'); e--)
+            e[-1] = '\0';
+        char field[96];
+        snprintf(field, sizeof field, "%s:%d: %s", path, lineno, key);
+        uint64_t v;
+        if (!strcmp(key, "max_angles_mdeg")) {
+            int32_t mdeg[2 * MS_MAX_AXLES];
+            unsigned n = 0, want = 2u * cfg->n_axles;
+            char *s = val, *end;
+            while (*s && n < 2u * MS_MAX_AXLES) {
+                errno = 0;
+                long x = strtol(s, &end, 10);
+                if (end == s || errno || x < -90000 || x > 90000) {
+                    fprintf(stderr, "steerd: %s: '%s' is not a list of integers in [-90000, 90000]\n", field, val);
+                    rc = -1;
+                    break;
+                }
+                mdeg[n++] = (int32_t)x;
+                s = end;
+                while (*s == ',' || *s == ' ' || *s == '\t')
+                    s++;
+            }
+            if (rc == 0 && (n != want || *s)) {
+                fprintf(stderr, "steerd: %s: %u values given, %u expected (L1..L%u, R1..R%u)\n", field, n, want,
+                        (unsigned)cfg->n_axles, (unsigned)cfg->n_axles);
+                rc = -1;
+            }
+            if (rc == 0)
+                ms_config_from_thesis_mdeg(cfg, mdeg);
+        } else if (!strcmp(key, "demand_timeout_us")) {
+            rc = parse_u64(field, val, 1000, 10000000, &v);
+            par->demand_timeout_us = (uint32_t)v;
+        } else if (!strcmp(key, "speed_timeout_us")) {
+            rc = parse_u64(field, val, 1000, 10000000, &v);
+            par->speed_timeout_us = (uint32_t)v;
+        } else if (!strcmp(key, "max_delta")) {
+            rc = parse_u64(field, val, 1, 15, &v);
+            ncfg->max_delta = (uint8_t)v;
+        } else if (!strcmp(key, "heartbeat_period_us")) {
+            rc = parse_u64(field, val, 1000, 10000000, &v);
+            ncfg->heartbeat_period_us = (uint32_t)v;
+        } else {
+            fprintf(stderr, "steerd: %s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, "
+                            "speed_timeout_us, max_delta, heartbeat_period_us)\n", field);
+            rc = -1;
+        }
+    }
+    fclose(f);
+    return rc;
+}
+
+/* Everything the loop touches, allocated once before it starts. */
+typedef struct {
+    options opt;
+    ms_hal hal;
+    bool is_mem;
+    ms_linux_can lx;
+    ms_mem_bus *bus;              /* --can mem */
+    ms_hal stim;                  /* the stimulus node on the mem bus */
+    uint8_t stim_dctr, stim_sctr;
+    uint16_t stim_seq;
+    uint64_t stim_rx;
+    ms_node node;
+    FILE *log;
+    char *log_buf;
+    uint32_t *lat_hist;           /* [LAT_MAX_US + 1] */
+    uint64_t lat_n, lat_max;
+    uint64_t steps, watchdog_steps, tx_ok, tx_fail, overruns;
+    uint32_t last_bus_events;
+    uint64_t t0_us;
+    bool rt_mlock, rt_fifo;
+} steerd;
+
+static void lat_record(steerd *d, uint64_t us)
+{
+    d->lat_hist[us > LAT_MAX_US ? LAT_MAX_US : us]++;
+    d->lat_n++;
+    if (us > d->lat_max)
+        d->lat_max = us;
+}
+
+static uint64_t lat_quantile(const steerd *d, uint64_t num, uint64_t den)
+{
+    if (d->lat_n == 0)
+        return 0;
+    uint64_t rank = (d->lat_n * num + den - 1) / den;  /* nearest-rank */
+    if (rank == 0)
+        rank = 1;
+    uint64_t acc = 0;
+    for (uint32_t i = 0; i <= LAT_MAX_US; i++) {
+        acc += d->lat_hist[i];
+        if (acc >= rank)
+            return i;
+    }
+    return LAT_MAX_US;
+}
+
+static uint64_t now_us(const steerd *d)
+{
+    uint64_t t = 0;
+    (void)ms_hal_now_us(&d->hal, &t);
+    return t;
+}
+
+/* Built-in stimulus for --can mem: 10 km/h and a slow triangle of the demand. */
+static void stim_send(steerd *d)
+{
+    ms_can_frame f;
+    ms_msg_speed s = { true, 182044 /* 2.778 m/s */, d->stim_seq };
+    if (ms_proto_encode_speed(&s, d->stim_sctr++, &f) == MS_PROTO_OK)
+        (void)ms_hal_can_send(&d->stim, &f);
+    int32_t ph = (int32_t)(d->stim_seq % 400u);
+    int32_t tri = ph < 200 ? ph - 100 : 300 - ph;  /* -100..100 */
+    ms_msg_demand m = { MS_DEMAND_FRACTION, MS_MAP_ACKERMANN, (ms_q29_t)(tri * (MS_Q29_ONE / 100)), d->stim_seq };
+    if (ms_proto_encode_demand(&m, d->stim_dctr++, &f) == MS_PROTO_OK)
+        (void)ms_hal_can_send(&d->stim, &f);
+    d->stim_seq++;
+    while (ms_hal_can_recv(&d->stim, &f) == MS_HAL_OK)
+        d->stim_rx++;
+}
+
+static void log_wheel(steerd *d, const ms_can_frame *f, uint64_t t)
+{
+    uint8_t axle;
+    ms_msg_wheel w;
+    if (!d->log || ms_proto_decode_wheel(f, &axle, &w) != MS_PROTO_OK)
+        return;
+    fprintf(d->log, "step=%" PRIu64 " t_us=%" PRIu64 " seq=%u axle=%u counter=%u echo=%u left_raw=%ld right_raw=%ld "
+                    "left_rad=%.9f right_rad=%.9f frame=%03X#",
+            d->steps, t - d->t0_us, (unsigned)ms_node_demand(&d->node)->seq, (unsigned)axle + 1u,
+            (unsigned)ms_e2e_counter_of(f->data), (unsigned)w.demand_counter,
+            (long)(w.angle_rad[MS_LEFT] / 128), (long)(w.angle_rad[MS_RIGHT] / 128),
+            (double)w.angle_rad[MS_LEFT] / 536870912.0, (double)w.angle_rad[MS_RIGHT] / 536870912.0,
+            (unsigned)f->id);
+    for (unsigned i = 0; i < f->len; i++)
+        fprintf(d->log, "%02X", f->data[i]);
+    fputc('\n', d->log);
+}
+
+/* One core step at time t and the transmission of its frames. */
+static void run_step(steerd *d, uint64_t t)
+{
+    ms_can_frame out[MS_NODE_MAX_TX];
+    size_t k = ms_node_step(&d->node, (uint32_t)t, out);
+    for (size_t i = 0; i < k; i++) {
+        if (ms_hal_can_send(&d->hal, &out[i]) == MS_HAL_OK) {
+            d->tx_ok++;
+            log_wheel(d, &out[i], t);
+        } else {
+            d->tx_fail++;
+            ms_node_note_tx_failure(&d->node);
+        }
+    }
+    ms_hal_errors e;
+    if (ms_hal_can_get_errors(&d->hal, &e) == MS_HAL_OK) {
+        uint32_t ev = e.bus_off + e.error_passive + e.tx_timeout;
+        if (ev != d->last_bus_events)
+            ms_node_note_bus_error(&d->node);
+        d->last_bus_events = ev;
+    }
+    d->steps++;
+}
+
+static bool more_cycles(const steerd *d)
+{
+    return !g_stop && (d->opt.cycles == 0 || d->steps < d->opt.cycles);
+}
+
+static uint64_t rx_time(const ms_can_frame *f, uint64_t now)
+{
+    /* A kernel timestamp converted from CLOCK_REALTIME can land a few us
+     * after our own reading: never let a frame come from the future. */
+    return (f->timestamp_us == 0 || f->timestamp_us > now) ? now : f->timestamp_us;
+}
+
+static void loop_period(steerd *d)
+{
+    uint64_t period = d->opt.period_us;
+    uint64_t next = now_us(d) + period;
+    while (more_cycles(d)) {
+        (void)ms_hal_sleep_until_us(&d->hal, next);
+        if (g_stop)
+            break;
+        uint64_t wake = now_us(d);
+        if (wake < next)
+            continue;  /* woken early by a signal that was not a stop */
+        if (d->is_mem)
+            stim_send(d);
+        ms_can_frame f;
+        for (unsigned i = 0; i < MAX_RX_PER_CYCLE && ms_hal_can_recv(&d->hal, &f) == MS_HAL_OK; i++)
+            (void)ms_node_rx(&d->node, &f, (uint32_t)rx_time(&f, wake));
+        run_step(d, wake);
+        uint64_t done = now_us(d);
+        lat_record(d, done - next);
+        next += period;
+        if (done >= next) {
+            /* Missed the next deadline: count it once and realign to the grid
+             * instead of running a burst of late cycles. */
+            d->overruns++;
+            ms_node_note_overrun(&d->node);
+            next += ((done - next) / period + 1u) * period;
+        }
+    }
+}
+
+static void loop_rx(steerd *d)
+{
+    uint64_t period = d->opt.period_us;
+    uint64_t timeout = d->node.core.par.demand_timeout_us;
+    uint64_t wd_next = now_us(d) + timeout + period;
+    while (more_cycles(d)) {
+        bool readable = true;
+        if (d->is_mem)
+            stim_send(d);
+        else if (ms_linux_can_wait(&d->lx, wd_next, &readable) != MS_HAL_OK)
+            break;
+        if (g_stop)
+            break;
+        uint64_t now = now_us(d);
+        ms_can_frame f;
+        for (unsigned i = 0; readable && i < MAX_RX_PER_CYCLE && more_cycles(d); i++) {
+            if (ms_hal_can_recv(&d->hal, &f) != MS_HAL_OK)
+                break;
+            uint64_t trx = rx_time(&f, now);
+            ms_node_rx_result r = ms_node_rx(&d->node, &f, (uint32_t)trx);
+            if (r.kind != MS_NODE_RX_DEMAND)
+                continue;
+            /* Lockstep: each demand frame (used or rejected) gets exactly one step. */
+            run_step(d, now_us(d));
+            uint64_t done = now_us(d);
+            lat_record(d, done - trx);
+            if (done - trx > period) {
+                d->overruns++;
+                ms_node_note_overrun(&d->node);
+            }
+            wd_next = trx + timeout + period;
+            now = done;
+        }
+        now = now_us(d);
+        if (now >= wd_next && more_cycles(d)) {
+            /* Silence beyond the demand timeout: step on our own every period,
+             * the core sees the stale demand and holds the safe state. */
+            run_step(d, now);
+            d->watchdog_steps++;
+            uint64_t done = now_us(d);
+            lat_record(d, done - wd_next);
+            wd_next += period;
+            if (done >= wd_next) {
+                d->overruns++;
+                ms_node_note_overrun(&d->node);
+                wd_next += ((done - wd_next) / period + 1u) * period;
+            }
+        }
+    }
+}
+
+static long status_kb(const char *key)
+{
+    FILE *f = fopen("/proc/self/status", "r");
+    if (!f)
+        return -1;
+    char line[256];
+    long v = -1;
+    size_t n = strlen(key);
+    while (fgets(line, sizeof line, f))
+        if (!strncmp(line, key, n) && line[n] == ':') {
+            v = strtol(line + n + 1, NULL, 10);
+            break;
+        }
+    fclose(f);
+    return v;
+}
+
+static void print_e2e(const char *p, const ms_e2e_counters *c, uint32_t invalid, uint32_t stale)
+{
+    printf("%s_ok=%u\n%s_initial=%u\n%s_wrong_crc=%u\n%s_repeated=%u\n%s_lost_events=%u\n%s_lost_frames=%u\n"
+           "%s_wrong_sequence=%u\n%s_wrong_length=%u\n%s_out_of_range=%u\n%s_stale_events=%u\n",
+           p, c->ok, p, c->initial, p, c->wrong_crc, p, c->repeated, p, c->lost_events, p, c->lost_frames, p,
+           c->wrong_sequence, p, c->wrong_length, p, invalid, p, stale);
+}
+
+static void summary(steerd *d)
+{
+    const ms_node_counters *c = ms_node_counts(&d->node);
+    ms_hal_errors e = { 0 };
+    (void)ms_hal_can_get_errors(&d->hal, &e);
+    static const uint32_t edges[] = { 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000 };
+    uint64_t med = lat_quantile(d, 1, 2), p99 = lat_quantile(d, 99, 100);
+    printf("can=%s\ntrigger=%s\nperiod_us=%u\n", d->opt.can, d->opt.trigger == TRIG_RX ? "rx" : "period",
+           (unsigned)d->opt.period_us);
+    printf("rx_frames=%u\nrx_ignored=%u\ntx_frames=%" PRIu64 "\ntx_failed=%" PRIu64 "\n", c->rx_frames, c->rx_ignored,
+           d->tx_ok, d->tx_fail);
+    print_e2e("demand", &d->node.demand_rx.cnt, c->demand_invalid, c->demand_stale_events);
+    print_e2e("speed", &d->node.speed_rx.cnt, c->speed_invalid, c->speed_stale_events);
+    printf("steps=%" PRIu64 "\nsafe_steps=%u\nwatchdog_steps=%" PRIu64 "\noverruns=%" PRIu64 "\nencode_errors=%u\n",
+           d->steps, c->safe_steps, d->watchdog_steps, d->overruns, c->encode_errors);
+    printf("hal_rx_overflow=%u\nhal_tx_retries=%u\nhal_tx_dropped=%u\nhal_tx_timeout=%u\nhal_error_warning=%u\n"
+           "hal_error_passive=%u\nhal_bus_off=%u\nhal_error_frames=%u\n",
+           e.rx_overflow, e.tx_retries, e.tx_dropped, e.tx_timeout, e.error_warning, e.error_passive, e.bus_off,
+           e.error_frames);
+    printf("latency_samples=%" PRIu64 "\nlatency_median_us=%" PRIu64 "\nlatency_p99_us=%" PRIu64
+           "\nlatency_max_us=%" PRIu64 "\n", d->lat_n, med, p99, d->lat_max);
+    uint64_t lo = 0;
+    uint64_t bins[sizeof edges / sizeof edges[0] + 1] = { 0 };
+    for (uint32_t i = 0; i <= LAT_MAX_US; i++) {
+        size_t b = 0;
+        while (b < sizeof edges / sizeof edges[0] && i >= edges[b])
+            b++;
+        bins[b] += d->lat_hist[i];
+    }
+    for (size_t b = 0; b <= sizeof edges / sizeof edges[0]; b++) {
+        if (b < sizeof edges / sizeof edges[0])
+            printf("latency_hist_%" PRIu64 "_%u_us=%" PRIu64 "\n", lo, (unsigned)edges[b], bins[b]);
+        else
+            printf("latency_hist_%" PRIu64 "_inf_us=%" PRIu64 "\n", lo, bins[b]);
+        if (b < sizeof edges / sizeof edges[0])
+            lo = edges[b];
+    }
+    printf("rt_mlockall=%d\nrt_sched_fifo=%d\nrss_kb=%ld\nrss_peak_kb=%ld\n", d->rt_mlock, d->rt_fifo,
+           status_kb("VmRSS"), status_kb("VmHWM"));
+    if (d->is_mem)
+        printf("stimulus_rx_frames=%" PRIu64 "\n", d->stim_rx);
+    printf("\n  %-22s %12s %12s\n", "", "demand", "speed");
+    const ms_e2e_counters *a = &d->node.demand_rx.cnt, *s = &d->node.speed_rx.cnt;
+    printf("  %-22s %12u %12u\n  %-22s %12u %12u\n  %-22s %12u %12u\n  %-22s %12u %12u\n  %-22s %12u %12u\n"
+           "  %-22s %12u %12u\n  %-22s %12u %12u\n",
+           "accepted", a->ok, s->ok, "wrong CRC", a->wrong_crc, s->wrong_crc, "repeated", a->repeated, s->repeated,
+           "lost (frames)", a->lost_frames, s->lost_frames, "wrong sequence", a->wrong_sequence, s->wrong_sequence,
+           "out of range", c->demand_invalid, c->speed_invalid, "stale events", c->demand_stale_events,
+           c->speed_stale_events);
+    printf("  steps %" PRIu64 " (safe %u, watchdog %" PRIu64 "), overruns %" PRIu64 ", frames tx %" PRIu64
+           " (failed %" PRIu64 "), latency median %" PRIu64 " us, p99 %" PRIu64 " us, max %" PRIu64 " us\n",
+           d->steps, c->safe_steps, d->watchdog_steps, d->overruns, d->tx_ok, d->tx_fail, med, p99, d->lat_max);
+}
+
+static void setup_rt(steerd *d)
+{
+    if (d->opt.no_rt)
+        return;
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0)
+        d->rt_mlock = true;
+    else
+        fprintf(stderr, "steerd: warning: mlockall failed (%s): page faults may delay cycles; carrying on\n",
+                strerror(errno));
+    struct sched_param sp;
+    memset(&sp, 0, sizeof sp);
+    sp.sched_priority = d->opt.priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0)
+        d->rt_fifo = true;
+    else
+        fprintf(stderr, "steerd: warning: SCHED_FIFO priority %d not permitted (%s): running with normal "
+                        "scheduling; carrying on\n", d->opt.priority, strerror(errno));
+    /* Touch the stack the loop will use, so its pages are resident and locked. */
+    volatile char stack[64 * 1024];
+    for (size_t i = 0; i < sizeof stack; i += 4096)
+        stack[i] = 0;
+}
+
+static int open_can(steerd *d)
+{
+    if (!strcmp(d->opt.can, "mem")) {
+        d->is_mem = true;
+        d->bus = malloc(sizeof *d->bus);
+        if (!d->bus)
+            return -1;
+        ms_mem_bus_init(d->bus);
+        ms_mem_bus_set_clock(d->bus, ms_linux_clock_now, ms_linux_clock_sleep_until, NULL);
+        if (ms_mem_bus_add_node(d->bus, &d->hal, NULL) != MS_HAL_OK ||
+            ms_mem_bus_add_node(d->bus, &d->stim, NULL) != MS_HAL_OK)
+            return -1;
+        return 0;
+    }
+    ms_hal_status st = ms_linux_can_open(&d->lx, d->opt.can);
+    if (st != MS_HAL_OK) {
+        int en = d->lx.last_errno;
+        fprintf(stderr, "steerd: cannot open CAN interface '%s': %s failed: %s\n", d->opt.can,
+                d->lx.last_call ? d->lx.last_call : "open", strerror(en));
+        if (st == MS_HAL_ENOTSUP)
+            fprintf(stderr, "steerd: this kernel has no SocketCAN support (AF_CAN); run on a kernel with "
+                            "CONFIG_CAN / CAN_RAW, e.g. in the HIL guest (tests/hil/vcan_vm.sh)\n");
+        else if (en == ENODEV)
+            fprintf(stderr, "steerd: no interface '%s'; for a virtual bus: modprobe vcan; ip link add dev %s "
+                            "type vcan; ip link set up %s\n", d->opt.can, d->opt.can, d->opt.can);
+        return -1;
+    }
+    d->hal = ms_linux_hal(&d->lx);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static steerd d;  /* one instance; static so the loop never touches a fresh stack frame for it */
+    if (parse_args(argc, argv, &d.opt) != 0)
+        return 2;
+
+    ms_steer_cfg cfg = ms_cfg_original;
+    ms_steer_params par = ms_steer_params_default;
+    ms_node_cfg ncfg = ms_node_cfg_default;
+    par.step_us = d.opt.period_us;
+    if (d.opt.config && load_config(d.opt.config, &cfg, &par, &ncfg) != 0)
+        return 2;
+    ms_cfg_result cres;
+    if (ms_config_validate(&cfg, &cres) != MS_CFG_OK) {
+        fprintf(stderr, "steerd: configuration: %s: %s\n", cres.field ? cres.field : "?",
+                ms_config_error_name(cres.code));
+        return 2;
+    }
+    ms_node_init_result nr = ms_node_init(&d.node, &cfg, &par, &ncfg);
+    if (nr != MS_NODE_OK) {
+        fprintf(stderr, "steerd: node initialisation failed (%s)\n",
+                nr == MS_NODE_E_PARAMS ? "core parameters: check --period-us and the timeouts" : "node configuration");
+        return 2;
+    }
+
+    d.lat_hist = calloc(LAT_MAX_US + 1u, sizeof *d.lat_hist);
+    if (!d.lat_hist) {
+        fprintf(stderr, "steerd: out of memory\n");
+        return 1;
+    }
+    char log_tmp[PATH_MAX];
+    if (d.opt.log) {
+        if (snprintf(log_tmp, sizeof log_tmp, "%s.tmp", d.opt.log) >= (int)sizeof log_tmp) {
+            fprintf(stderr, "steerd: --log: path too long\n");
+            return 2;
+        }
+        d.log = fopen(log_tmp, "w");
+        d.log_buf = malloc(LOG_BUF_BYTES);
+        if (!d.log || !d.log_buf) {
+            fprintf(stderr, "steerd: --log: cannot create '%s': %s\n", log_tmp, strerror(errno));
+            return 1;
+        }
+        /* A large buffer set now: the loop's fprintf calls then only copy. */
+        setvbuf(d.log, d.log_buf, _IOFBF, LOG_BUF_BYTES);
+    }
+
+    if (open_can(&d) != 0)
+        return 1;
+    const uint32_t ids[] = { MS_ID_DEMAND, MS_ID_SPEED };
+    if (ms_hal_can_set_filters(&d.hal, ids, 2) != MS_HAL_OK)
+        fprintf(stderr, "steerd: warning: cannot install receive filters; the node ignores other frames itself\n");
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);   /* no SA_RESTART: sleeps and polls return at once */
+    sigaction(SIGTERM, &sa, NULL);
+
+    setup_rt(&d);
+    d.t0_us = now_us(&d);
+    fprintf(stderr, "steerd: running on %s, %s trigger, period %u us%s\n", d.opt.can,
+            d.opt.trigger == TRIG_RX ? "rx" : "period", (unsigned)d.opt.period_us,
+            d.opt.cycles ? "" : " (SIGINT/SIGTERM to stop)");
+    if (d.opt.trigger == TRIG_RX)
+        loop_rx(&d);
+    else
+        loop_period(&d);
+
+    int rc = 0;
+    if (d.log) {
+        if (fclose(d.log) != 0 || rename(log_tmp, d.opt.log) != 0) {
+            fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, strerror(errno));
+            rc = 1;
+        }
+        d.log = NULL;
+    }
+    summary(&d);
+    if (!d.is_mem)
+        ms_linux_can_close(&d.lx);
+    free(d.log_buf);
+    free(d.lat_hist);
+    free(d.bus);
+    return rc;
+}
