@@ -26,3 +26,9 @@ TESTS += $(BUILD)/tests/can/test_node
 TESTS_M32 += $(BUILD)/tests/can/test_node
 $(BUILD)/tests/can/test_node: $(call obj,tests/can/test_node.c hal/mem/ms_hal_mem.c) $(LIBCORE)
 	$(LINK)
+
+# Golden vectors of the codec (also run by the ECU engineer on the Cortex-M).
+TESTS += $(BUILD)/tests/golden/test_golden_codec
+TESTS_M32 += $(BUILD)/tests/golden/test_golden_codec
+$(BUILD)/tests/golden/test_golden_codec: $(call obj,tests/golden/test_golden_codec.c tests/golden/golden_codec.c) $(LIBCORE)
+	$(LINK)
