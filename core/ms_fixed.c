@@ -9,7 +9,9 @@
 /* Right shifts of negative values are implementation-defined in C; every
  * compiler this project targets (gcc, clang, arm-none-eabi-gcc) shifts
  * arithmetically.  Refuse to build where that is not so. */
+// cppcheck-suppress shiftNegativeLHS ; a right shift, implementation-defined (checked here), not UB
 _Static_assert(((int64_t)-5 >> 1) == -3, "arithmetic right shift of signed values required");
+// cppcheck-suppress shiftNegativeLHS
 _Static_assert((-5 >> 1) == -3, "arithmetic right shift of signed values required");
 
 static inline void set_sat(bool *sat)
@@ -68,14 +70,14 @@ ms_q16_t ms_q16_mul_q29_sat(ms_q16_t a, ms_q29_t b, bool *sat)
 /* round(num * 2^frac / den), ties away from zero, saturated to int32. */
 static ms_fx_status div_q(int32_t num, int32_t den, unsigned frac, int32_t *quot)
 {
-    if (den == 0) {
+    /* Magnitudes fit comfortably: |num| * 2^29 < 2^61. */
+    int64_t n = num < 0 ? -(int64_t)num : (int64_t)num;
+    int64_t d = den < 0 ? -(int64_t)den : (int64_t)den;
+    if (d == 0) {
         *quot = num > 0 ? INT32_MAX : num < 0 ? INT32_MIN : 0;
         return MS_FX_DIV_ZERO;
     }
     bool neg = (num < 0) != (den < 0);
-    /* Magnitudes fit comfortably: |num| * 2^29 < 2^61. */
-    int64_t n = num < 0 ? -(int64_t)num : (int64_t)num;
-    int64_t d = den < 0 ? -(int64_t)den : (int64_t)den;
     int64_t q = ((n << frac) + d / 2) / d;
     if (neg)
         q = -q;
@@ -234,12 +236,12 @@ ms_fx_status ms_fx_tan(ms_q29_t x_rad, ms_q29_t *tan_out)
     sincos_q60(x_rad, &s, &c);
     /* tan = s / c: Q60 / Q31 = Q29.  |c| >> 29 keeps 31 significant bits. */
     int64_t c31 = ms_rshift_round64(c, 29u);
-    if (c31 == 0) {
+    bool neg = (s < 0) != (c31 < 0);
+    int64_t sm = s < 0 ? -s : s, cm = c31 < 0 ? -c31 : c31;
+    if (cm == 0) {
         *tan_out = (s >= 0) == (c >= 0) ? MS_Q29_MAX : MS_Q29_MIN;
         return MS_FX_SATURATED;
     }
-    bool neg = (s < 0) != (c31 < 0);
-    int64_t sm = s < 0 ? -s : s, cm = c31 < 0 ? -c31 : c31;
     /* |tan| >= 4 exactly when sm >= 4 * cm * 2^29: compare before dividing. */
     if (sm / cm >= ((int64_t)4 << 29)) {
         *tan_out = neg ? MS_Q29_MIN : MS_Q29_MAX;

@@ -14,3 +14,11 @@ $(BUILD)/tests/test_config: $(call obj,tests/core/test_config.c) $(STEER_CORE_OB
 	$(LINK)
 $(BUILD)/tests/test_steer: $(call obj,tests/core/test_steer.c) $(STEER_CORE_OBJS)
 	$(LINK)
+
+# Float-free build check (x86-64 -mgeneral-regs-only -ffreestanding, Cortex-M3 soft-float).
+TEST_SCRIPTS += tests/core/check_float_free.sh
+
+# Benchmark: make bench prints core_step_ns=, core_step_instructions=, core_state_bytes=.
+BENCHES += $(BUILD)/tests/bench_steer
+$(BUILD)/tests/bench_steer: $(call obj,tests/core/bench_steer.c) $(STEER_CORE_OBJS)
+	$(LINK)
