@@ -39,18 +39,20 @@ static void emit_line(void *ctx, const char *line)
     n_lines++;
 }
 
-static void put(const char *a, const char *b, const char *c)
+static void put4(const char *a, const char *b, const char *c, const char *d)
 {
     static char buf[160];
     size_t i = 0;
-    const char *parts[3] = { a, b, c };
-    for (unsigned p = 0; p < 3u; ++p)
+    const char *parts[4] = { a, b, c, d };
+    for (unsigned p = 0; p < 4u; ++p)
         for (const char *s = parts[p]; s != NULL && *s != '\0' && i + 2u < sizeof buf; ++s)
             buf[i++] = *s;
     buf[i++] = '\n';
     buf[i] = '\0';
     ecu_semihost_write0(buf);
 }
+
+static void put(const char *a, const char *b, const char *c) { put4(a, b, c, NULL); }
 
 static const char *u32_dec(uint32_t v)
 {
@@ -71,7 +73,7 @@ static void check(const char *name, bool ok, const char *detail)
         all_ok = false;
     put("@@ecu check ", name, ok ? " ok" : " fail");
     if (detail != NULL)
-        put("@@ecu note ", name, detail);
+        put4("@@ecu note ", name, " ", detail);
 }
 
 /* .data must arrive initialised (copied from its load address by Reset_Handler),

@@ -70,6 +70,36 @@ if ! command -v qemu-system-arm >/dev/null 2>&1; then
   echo "SKIPPED ecu_qemu_golden: qemu-system-arm not installed (apt-get install qemu-system-arm)"
   exit 0
 fi
+# The runner must notice a faulting image (fault hook -> exit 3) and a hung one (timeout).
+cat > "$tmp/fault.c" <<'C'
+#include <stdint.h>
+#include "ecu_semihost.h"
+#include "ecu_startup.h"
+void ecu_fault_hook(uint32_t exception) { ecu_semihost_write0(exception == 3u ? "hardfault\n" : "other\n"); ecu_semihost_exit(3); }
+volatile int hang;
+int main(void) { if (hang) { for (;;) { } } __asm volatile("udf #0"); return 0; }
+C
+if arm-none-eabi-gcc $m3 -O2 -ffreestanding -Itargets/ecu $ld -T mem_mps2_an385.ld -o "$tmp/fault.elf" \
+     $rt targets/ecu/ecu_semihost.c "$tmp/fault.c" -lgcc > "$tmp/fault.log" 2>&1; then
+  timeout 20 qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none -serial none \
+    -chardev file,id=semi,path="$tmp/fault.txt" -semihosting-config enable=on,target=native,chardev=semi \
+    -kernel "$tmp/fault.elf" > /dev/null 2>&1
+  rc=$?
+  if [ "$rc" -eq 3 ] && grep -qx hardfault "$tmp/fault.txt"; then echo "PASS ecu_qemu_fault_reported"
+  else echo "FAIL ecu_qemu_fault_reported: exit $rc, output: $(head -c 80 "$tmp/fault.txt" 2>/dev/null)"; fi
+  # The same program spinning forever: the timeout must end it.
+  sed 's/volatile int hang;/volatile int hang = 1;/' "$tmp/fault.c" > "$tmp/hang.c"
+  arm-none-eabi-gcc $m3 -O2 -ffreestanding -Itargets/ecu $ld -T mem_mps2_an385.ld -o "$tmp/hang.elf" \
+    $rt targets/ecu/ecu_semihost.c "$tmp/hang.c" -lgcc > /dev/null 2>&1
+  timeout 3 qemu-system-arm -M mps2-an385 -cpu cortex-m3 -nographic -monitor none -serial none \
+    -semihosting-config enable=on,target=native -kernel "$tmp/hang.elf" > /dev/null 2>&1
+  rc=$?
+  if [ "$rc" -eq 124 ]; then echo "PASS ecu_qemu_hang_times_out"
+  else echo "FAIL ecu_qemu_hang_times_out: exit $rc instead of the timeout's 124"; fi
+else
+  echo "FAIL ecu_qemu_fault_reported: could not build the fault image: $(head -n 3 "$tmp/fault.log")"
+fi
+
 if [ ! -f tests/golden/golden_steer.c ] || [ ! -f tests/golden/golden_codec.c ]; then
   echo "SKIPPED ecu_qemu_golden: tests/golden/golden_{steer,codec}.c not present"
   exit 0
