@@ -109,10 +109,16 @@ ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const m
 /* Return to the reset state (all wheels 0) keeping configuration and params. */
 void ms_steer_reset(ms_steer *s);
 
-/* One fixed step at time now_us: fills *out and returns out->status. */
+/* One fixed step at time now_us: fills *out and returns out->status.
+ * A demand (speed) is stale when (uint32_t)(now_us - time) > its timeout, so a
+ * time stamp "in the future" counts as stale too.  Any of the reasons
+ * DEMAND_TIMEOUT, DEMAND_RANGE, SPEED_MISSING, SPEED_RANGE, BAD_INPUT sets
+ * MS_ST_SAFE for this step; the first step with valid input leaves it.
+ * s == NULL or out == NULL: returns MS_ST_BAD_INPUT | MS_ST_SAFE, touches nothing. */
 uint32_t ms_steer_step(ms_steer *s, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out);
 
-/* Defaults for the reference 8x8 (10 ms step, 80 km/h limit region, ...). */
+/* Defaults for the reference 8x8: 10 ms step, 50 ms timeouts, speed_max
+ * 120 km/h, rear axles fade out from 20 to 40 km/h (3 km/h hysteresis). */
 extern const ms_steer_params ms_steer_params_default;
 
 #endif

@@ -217,6 +217,12 @@ static void test_ackermann_consistency(void)
                 worst_full = e;
         }
     MS_CHECK_MSG(worst_full <= 1.0, "full lock: normals meet within %.4f mm of the centre", worst_full);
+    /* The informative w/l of eq. 5.5 kept in the state. */
+    for (int a = 0; a < 4; a++) {
+        double k = 1.0 / tan(fabs(tl_rad(c.axle[a].max_outer_rad))) - 1.0 / tan(fabs(tl_rad(c.axle[a].max_inner_rad)));
+        MS_CHECK_NEAR(s.ack_w_over_l_q16[a] / TL_Q16, k, 2e-5);
+        MS_CHECK_NEAR(s.ack_k_q29[a] / TL_Q29, k, 1e-6 * k); /* relative: quantised sin products */
+    }
 
     /* At every demand each axle's two normals meet on its Ackermann line
      * x = x_a - l_a, l_a = w / (cot o_max - cot i_max) (eq. 5.5), in both
