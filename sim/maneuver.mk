@@ -12,3 +12,11 @@ $(BUILD)/tests/test_lanefn: $(call obj,tests/maneuver/test_lanefn.c sim/ms_lanef
 	$(LINK)
 $(BUILD)/tests/test_svg: $(call obj,tests/maneuver/test_svg.c sim/ms_svg.c)
 	$(LINK)
+
+# The runner tests need the whole model and steering core.
+TESTS += $(BUILD)/tests/test_dlc
+$(BUILD)/tests/test_dlc: $(call obj,tests/maneuver/test_dlc.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
+TESTS += $(BUILD)/tests/test_plots
+$(BUILD)/tests/test_plots: $(call obj,tests/maneuver/test_plots.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)

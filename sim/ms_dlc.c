@@ -4,6 +4,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "ms_turn.h"
+
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -20,6 +22,7 @@ const int32_t ms_dlc_default_angles_mdeg[8] = {
 void ms_dlc_opts_default(ms_dlc_opts *o)
 {
     o->model = MS_MODEL_NONLINEAR;
+    o->lane_basis = MS_DLC_BASIS_TRACK;
     o->single = false;
     o->speed_mps = MS_DLC_SPEED_KMH / 3.6;
     o->duration_s = 20.0;
@@ -52,6 +55,8 @@ ms_course_status ms_dlc_course(const ms_vehicle_params *vp, const ms_dlc_opts *o
     for (unsigned a = 0; a < n; a++)
         if ((double)vp->axle[a].track_m > track)
             track = (double)vp->axle[a].track_m;
+    if (o->lane_basis == MS_DLC_BASIS_BODY)
+        track = (double)vp->body_width_m;
     double span = (double)vp->axle[0].x_m - (double)vp->axle[n - 1].x_m;
     return ms_course_init(c, track, span, o->course_start_m, o->single);
 }
@@ -69,6 +74,8 @@ static ms_dlc_status check_opts(const ms_dlc_opts *o, ms_dlc_result *res)
 {
     if (o->model != MS_MODEL_NONLINEAR && o->model != MS_MODEL_BICYCLE)
         return fail(res, MS_DLC_E_OPTS, "model", "nonlinear or bicycle");
+    if (o->lane_basis != MS_DLC_BASIS_TRACK && o->lane_basis != MS_DLC_BASIS_BODY)
+        return fail(res, MS_DLC_E_OPTS, "lane_basis", "track or body");
     if (!isfinite(o->speed_mps) || o->speed_mps < (double)MS_VEH_MIN_SPEED_MPS ||
         o->speed_mps > (double)MS_VEH_MAX_SPEED_MPS)
         return fail(res, MS_DLC_E_OPTS, "speed", "within the model's speed range 0.5 .. 45 m/s (1.8 .. 162 km/h)");
@@ -292,41 +299,29 @@ ms_dlc_status ms_dlc_run(const ms_vehicle_params *vp, const ms_dlc_opts *o, cons
     return MS_DLC_OK;
 }
 
-/* ms_cfg_original with this vehicle's axle positions and tracks and the given
- * maxima (the same construction as the steady turn's ms_turn_steer_cfg; local
- * so the lane change builds on its own).  The original configuration is a
- * four-axle one: other axle counts are refused rather than guessed. */
-static ms_cfg_error dlc_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_mdeg, ms_steer_cfg *cfg,
-                                  ms_cfg_result *cres)
-{
-    *cfg = ms_cfg_original;
-    if (vp->n_axles != cfg->n_axles) {
-        cres->code = MS_CFG_E_AXLE_COUNT;
-        cres->axle = 0;
-        cres->side = 0;
-        cres->field = "n_axles (the lane change's steering configuration is for 4 axles)";
-        return MS_CFG_E_AXLE_COUNT;
-    }
-    for (unsigned a = 0; a < cfg->n_axles; a++) {
-        cfg->axle[a].x_mm = (int32_t)lrint((double)vp->axle[a].x_m * 1000.0);
-        cfg->axle[a].track_mm = (int32_t)lrint((double)vp->axle[a].track_m * 1000.0);
-    }
-    ms_config_from_thesis_mdeg(cfg, thesis_mdeg);
-    return ms_config_validate(cfg, cres);
-}
-
 ms_dlc_status ms_dlc_run_local(const ms_vehicle_params *vp, const ms_dlc_opts *o, const ms_lane_params *lp,
                                const int32_t *thesis_mdeg, ms_trace *trace, ms_dlc_result *res)
 {
     ms_steer_cfg cfg;
     ms_cfg_result cres;
-    if (dlc_steer_cfg(vp, thesis_mdeg ? thesis_mdeg : ms_dlc_default_angles_mdeg, &cfg, &cres) != MS_CFG_OK) {
+    if (!thesis_mdeg && vp->n_axles != 4) {
+        init_result(res);
+        return fail(res, MS_DLC_E_CONFIG, "angles", "the default angles are for 4 axles: give 2 x n_axles angles");
+    }
+    /* the steady turn's construction: ms_cfg_original on this vehicle's axles,
+     * the rear half of the axles low-speed-only */
+    if (ms_turn_steer_cfg(vp, thesis_mdeg ? thesis_mdeg : ms_dlc_default_angles_mdeg, &cfg, &cres) != MS_CFG_OK) {
         init_result(res);
         res->cfg_res = cres;
         return fail(res, MS_DLC_E_CONFIG, cres.field, ms_config_error_name(cres.code));
     }
     ms_steer_params par = ms_steer_params_default;
     par.step_us = o->steer_period_us;
+    /* a long steering period must not trip the core's freshness supervision */
+    if (par.demand_timeout_us < 5u * o->steer_period_us)
+        par.demand_timeout_us = 5u * o->steer_period_us;
+    if (par.speed_timeout_us < 5u * o->steer_period_us)
+        par.speed_timeout_us = 5u * o->steer_period_us;
     ms_steer core;
     if (ms_steer_init(&core, &cfg, &par) != MS_STEER_OK) {
         init_result(res);

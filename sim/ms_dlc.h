@@ -9,8 +9,13 @@
  * are held between provider calls; the model steps every dt_s.  Speed is held
  * by the model's velocity controller at speed_mps.
  *
- * Course (ms_course.h): B = the widest axle track of the vehicle, L = axle 1
- * to the last axle.  The vehicle starts at x = 0, y = 0, heading +x, with its
+ * Course (ms_course.h): B = the widest axle track of the vehicle (METHOD.md 5,
+ * as the thesis coded it; lane_basis MS_DLC_BASIS_BODY uses the body width
+ * instead, as AVTP 03-160 sizes the lanes from the vehicle width), L = axle 1
+ * to the last axle.  Note: when the body is wider than W1 = 1.1 B + 0.25 m
+ * (the built-in 8x8: 2.9 m body, 2.4 m track, W1 = 2.89 m) no run can be clean
+ * on the track basis: the body overhangs the entry and exit lanes even when
+ * driving straight on the centre line.  The vehicle starts at x = 0, y = 0, heading +x, with its
  * CoG at the origin: course_start_m is measured from the initial CoG position
  * (so the front body corners are body_front_m closer to the course start).
  *
@@ -44,8 +49,14 @@
  * configuration (1.1). */
 extern const int32_t ms_dlc_default_angles_mdeg[8];
 
+typedef enum {
+    MS_DLC_BASIS_TRACK = 0,      /* B = widest axle track (METHOD.md 5; default) */
+    MS_DLC_BASIS_BODY = 1        /* B = body width (AVTP 03-160 style) */
+} ms_dlc_lane_basis;
+
 typedef struct {
     ms_model_kind model;
+    ms_dlc_lane_basis lane_basis;/* what B is; default MS_DLC_BASIS_TRACK */
     bool single;                 /* true: single lane change (first bracket, 3-section course) */
     double speed_mps;            /* target speed; default 80 km/h */
     double duration_s;           /* default 20 */
@@ -105,7 +116,7 @@ typedef struct {
 /* Defaults above (nonlinear model, double lane change, 80 km/h, 20 s, 42 m, ...). */
 void ms_dlc_opts_default(ms_dlc_opts *o);
 
-/* Course for this vehicle (B = widest track, L = axle 1 to last axle); MS_COURSE_OK or the failure. */
+/* Course for this vehicle (B per o->lane_basis, L = axle 1 to last axle); MS_COURSE_OK or the failure. */
 ms_course_status ms_dlc_course(const ms_vehicle_params *vp, const ms_dlc_opts *o, ms_course *c);
 
 /* Run the maneuver with steering from provider(ctx); cfg is the configuration the

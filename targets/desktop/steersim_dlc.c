@@ -9,7 +9,9 @@
 
 #include "ms_dlc.h"
 #include "ms_plots.h"
+#include "ms_tirfile.h"
 #include "ms_trace.h"
+#include "ms_vehfile.h"
 #include "steersim.h"
 
 static void usage(FILE *f, const char *cmd)
@@ -17,7 +19,7 @@ static void usage(FILE *f, const char *cmd)
     int single = !strcmp(cmd, "slc");
     fprintf(f,
             "usage: steersim %s [options]\n"
-            "%s at constant speed on the built-in reference 8x8:\n"
+            "%s at constant speed on the built-in reference 8x8\n(or --vehicle FILE):\n"
             "eq. 5.1%s gives axle 1's reference wheel angle; the steering core maps it to every\n"
             "wheel (Ackermann; above its AWS speed limit the rear axles stay at 0).\n"
             "options:\n"
@@ -32,9 +34,14 @@ static void usage(FILE *f, const char *cmd)
             "  --start M          course start ahead of the initial CoG (default 42)\n"
             "  --dt S             model step, must divide 0.01 (default 0.002)\n"
             "  --model NAME       nonlinear (default) or bicycle\n"
+            "  --vehicle FILE     vehicle file (data/ref8x8.veh is the built-in one)\n"
+            "  --tire FILE        PAC2002 .tir file (overrides the vehicle file's)\n"
+            "  --steer-period-ms MS  steering core period (default 10; a multiple of dt)\n"
+            "  --lane-basis B     track (default, METHOD.md: B = track width) or body\n"
+            "                     (B = body width, as AVTP 03-160 sizes the lanes)\n"
             "  --csv FILE         time series (one row per --interval), header with units\n"
             "  --svg FILE         plot: course, corner paths, violations, time plots\n"
-            "  --interval S       CSV/SVG sampling interval (default 0.01; >= dt)\n"
+            "  --csv-interval S   CSV/SVG sampling interval (default 0.01; >= dt)\n"
             "  --help             this text\n"
             "output: key=value lines (cost=, passed=, max_steer_pct=, ...) then a table.\n"
             "cost = sum over the 4 body corners and every 10 ms sample of the distance (mm)\n"
@@ -100,7 +107,7 @@ int steersim_dlc_main(int argc, char **argv, int single)
     int32_t angles_mdeg[2 * MS_MAX_AXLES];
     bool have_angles = false;
     int n_angles = 0;
-    const char *csv = NULL, *svg = NULL;
+    const char *csv = NULL, *svg = NULL, *vehfile = NULL, *tirfile = NULL;
     double interval = 0.01;
 
     for (int i = 1; i < argc; i++) {
@@ -160,7 +167,15 @@ int steersim_dlc_main(int argc, char **argv, int single)
             if (parse_num(a, v, 1e-5, 0.01, "1e-5 .. 0.01 s, dividing 0.01 s", &x))
                 return 2;
             o.dt_s = x;
-        } else if (!strcmp(a, "--interval")) {
+        } else if (!strcmp(a, "--vehicle")) {
+            vehfile = v;
+        } else if (!strcmp(a, "--tire")) {
+            tirfile = v;
+        } else if (!strcmp(a, "--steer-period-ms")) {
+            if (parse_num(a, v, 0.001, 100.0, "0.001 .. 100 ms, a multiple of dt", &x))
+                return 2;
+            o.steer_period_us = (uint32_t)lrint(x * 1000.0);
+        } else if (!strcmp(a, "--csv-interval")) {
             if (parse_num(a, v, 0.0, 10.0, "0 .. 10 s", &x))
                 return 2;
             interval = x;
@@ -171,6 +186,15 @@ int steersim_dlc_main(int argc, char **argv, int single)
                 o.model = MS_MODEL_BICYCLE;
             else {
                 fprintf(stderr, "steersim %s: --model: '%s' is not allowed (allowed: nonlinear, bicycle)\n", cmd, v);
+                return 2;
+            }
+        } else if (!strcmp(a, "--lane-basis")) {
+            if (!strcmp(v, "track"))
+                o.lane_basis = MS_DLC_BASIS_TRACK;
+            else if (!strcmp(v, "body"))
+                o.lane_basis = MS_DLC_BASIS_BODY;
+            else {
+                fprintf(stderr, "steersim %s: --lane-basis: '%s' is not allowed (allowed: track, body)\n", cmd, v);
                 return 2;
             }
         } else if (!strcmp(a, "--csv")) {
@@ -184,6 +208,23 @@ int steersim_dlc_main(int argc, char **argv, int single)
     }
 
     ms_vehicle_params vp = ms_vehicle_ref8x8;
+    char verr[1024];
+    if (vehfile && ms_vehfile_load(vehfile, &vp, verr, sizeof verr) != 0) {
+        fprintf(stderr, "steersim %s: --vehicle: %s\n", cmd, verr);
+        return 2;
+    }
+    if (tirfile) {
+        if (ms_tirfile_load(tirfile, &vp.tire, verr, sizeof verr) != 0) {
+            fprintf(stderr, "steersim %s: --tire: %s\n", cmd, verr);
+            return 2;
+        }
+        ms_vehicle_error ve;
+        if (ms_vehicle_check(&vp, &ve) != MS_VEH_OK) {
+            fprintf(stderr, "steersim %s: vehicle with this tire: %s: %s\n", cmd, ve.field ? ve.field : "?",
+                    ms_vehicle_status_name(ve.code));
+            return 2;
+        }
+    }
     if (have_angles && n_angles != 2 * vp.n_axles) {
         fprintf(stderr, "steersim %s: --angles: %d values given, the vehicle has %u axles (needs %u)\n", cmd,
                 n_angles, (unsigned)vp.n_axles, 2u * vp.n_axles);
@@ -233,6 +274,7 @@ int steersim_dlc_main(int argc, char **argv, int single)
     printf("status=%s\n", st == MS_DLC_OK ? "ok" : ms_dlc_status_name(st));
     printf("params=%g,%g,%g,%g,%g,%g,%g,%g\n", lp.a1, lp.b1, lp.c1, lp.d1, lp.a2, lp.b2, lp.c2, lp.d2);
     printf("speed_target_kmh=%.3f\n", o.speed_mps * 3.6);
+    printf("lane_basis=%s\n", o.lane_basis == MS_DLC_BASIS_BODY ? "body" : "track");
     printf("course_track_B_m=%.4f\ncourse_span_L_m=%.4f\ncourse_W1_m=%.4f\ncourse_W2_m=%.4f\n", c->track_m,
            c->span_m, c->w1_m, c->w2_m);
     printf("course_start_m=%.3f\ncourse_end_m=%.3f\n", c->start_x_m, c->end_x_m);
