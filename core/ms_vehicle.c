@@ -42,6 +42,15 @@ static const char *const axle_field[MS_MAX_AXLES][7] = {
 #undef AX
 };
 
+static const char *const axle_order_field[MS_MAX_AXLES] = {
+    "axle1.x_m",
+    "axle2.x_m (must be below axle1.x_m: axles are listed front to rear)",
+    "axle3.x_m (must be below axle2.x_m: axles are listed front to rear)",
+    "axle4.x_m (must be below axle3.x_m: axles are listed front to rear)",
+    "axle5.x_m (must be below axle4.x_m: axles are listed front to rear)",
+    "axle6.x_m (must be below axle5.x_m: axles are listed front to rear)",
+};
+
 /* Axle load change per N m of pitch moment (positive moment = nose down)
  * from the suspension compliance: a rigid body on springs k_i at x_i carries
  * force F and moment M with F_i = k_i (z - theta x_i).  Exact for 2 axles,
@@ -116,7 +125,7 @@ ms_veh_status ms_vehicle_check(const ms_vehicle_params *p, ms_vehicle_error *err
         if (!ms_isfinite(ax->x_m) || ms_fabs(ax->x_m) > MS_R(20.0))
             return fail(err, MS_VEH_E_PARAM, axle_field[a][0]);
         if (a > 0 && !(ax->x_m < p->axle[a - 1].x_m))
-            return fail(err, MS_VEH_E_PARAM, axle_field[a][0]);
+            return fail(err, MS_VEH_E_PARAM, axle_order_field[a]);
         if (!fin_pos(ax->track_m) || ax->track_m > MS_R(5.0) || ax->track_m <= p->tire.width_m)
             return fail(err, MS_VEH_E_PARAM, axle_field[a][1]);
         if (!fin_nonneg(ax->unsprung_mass_kg))

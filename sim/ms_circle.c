@@ -22,10 +22,12 @@ ms_circle_status ms_circle_3pt(double x1, double y1, double x2, double y2, doubl
     if (!(q >= 0.0) || !isfinite(q))
         return MS_CIRCLE_E_DEGENERATE;
     *radius = sqrt(q);
+    /* centre from the perpendicular bisectors (relative to the first point) */
+    double den = 2.0 * (bx * qy - by * qx);
     if (cx)
-        *cx = x1 - B / (2.0 * A);
+        *cx = x1 + (qy * s2 - by * s3) / den;
     if (cy)
-        *cy = y1 - C / (2.0 * A);
+        *cy = y1 + (bx * s3 - qx * s2) / den;
     return MS_CIRCLE_OK;
 }
 

@@ -4,3 +4,11 @@ TESTS += $(MODEL_TEST_BINS)
 
 $(BUILD)/tests/test_vehicle: $(call obj,tests/model/test_vehicle.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
+MODEL_TEST_BINS += $(BUILD)/tests/test_turn
+TESTS += $(BUILD)/tests/test_turn
+$(BUILD)/tests/test_turn: $(call obj,tests/model/test_turn.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
+MODEL_TEST_BINS += $(BUILD)/tests/test_files
+TESTS += $(BUILD)/tests/test_files
+$(BUILD)/tests/test_files: $(call obj,tests/model/test_files.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)

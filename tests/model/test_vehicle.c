@@ -342,7 +342,7 @@ static void test_out_of_range_errors(void)
     p = ms_vehicle_ref8x8;
     p.axle[2].x_m = 1.5;   /* out of order */
     MS_CHECK(ms_vehicle_init(&v, &p, &ic, &e) == MS_VEH_E_PARAM);
-    MS_CHECK(e.field && !strcmp(e.field, "axle3.x_m"));
+    MS_CHECK(e.field && !strncmp(e.field, "axle3.x_m", 9));
     p = ms_vehicle_ref8x8;
     p.n_axles = 1;
     MS_CHECK(ms_vehicle_init(&v, &p, &ic, &e) == MS_VEH_E_PARAM);
@@ -381,7 +381,7 @@ static void test_liftoff(void)
         for (int i = 0; i < 8; i++) {
             if (o.fz_n[i] < 0)
                 negative++;
-            if ((o.lifted >> i) & 1u) {
+            if (((unsigned)o.lifted >> (unsigned)i) & 1u) {
                 lifted++;
                 MS_CHECK(o.fz_n[i] == 0.0);
             }

@@ -1,0 +1,217 @@
+/* test_files.c - vehicle-file and .tir parsers; the shipped files are the built-in vehicle. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ms_test.h"
+#include "ms_tirfile.h"
+#include "ms_vehfile.h"
+
+/* Every key of the vehicle and the tire compared exactly. */
+static int same_vehicle(const ms_vehicle_params *a, const ms_vehicle_params *b, char *why, size_t n)
+{
+    if (a->n_axles != b->n_axles) {
+        snprintf(why, n, "n_axles %u vs %u", a->n_axles, b->n_axles);
+        return 0;
+    }
+    char key[64];
+    for (size_t i = 0; i < ms_vehicle_param_count(a->n_axles); i++) {
+        double x, y;
+        if (ms_vehicle_param_name(a->n_axles, i, key, sizeof key) || ms_vehicle_param_get(a, key, &x) ||
+            ms_vehicle_param_get(b, key, &y)) {
+            snprintf(why, n, "key %zu not readable", i);
+            return 0;
+        }
+        if (x != y) {
+            snprintf(why, n, "%s: %.17g vs %.17g", key, x, y);
+            return 0;
+        }
+    }
+    for (size_t i = 0; i < ms_tire_param_count(); i++) {
+        double x, y;
+        const char *k = ms_tire_param_name(i);
+        if (ms_tire_param_get(&a->tire, k, &x) || ms_tire_param_get(&b->tire, k, &y)) {
+            snprintf(why, n, "tire key %s not readable", k);
+            return 0;
+        }
+        if (x != y) {
+            snprintf(why, n, "tire %s: %.17g vs %.17g", k, x, y);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* data/ref8x8.veh + data/ref8x8.tir are exactly the embedded default vehicle. */
+static void test_shipped_files_are_default(void)
+{
+    ms_vehicle_params p;
+    memset(&p, 0, sizeof p);
+    char err[512], why[256];
+    int rc = ms_vehfile_load("data/ref8x8.veh", &p, err, sizeof err);
+    MS_CHECK_MSG(rc == 0, "%s", err);
+    if (rc == 0)
+        MS_CHECK_MSG(same_vehicle(&p, &ms_vehicle_ref8x8, why, sizeof why), "differs: %s", why);
+    /* and every numeric field of the struct is reachable by a key (none forgotten by the tables) */
+    ms_vehicle_params z;
+    memset(&z, 0, sizeof z);
+    char key[64];
+    for (size_t i = 0; i < ms_vehicle_param_count(4); i++) {
+        MS_CHECK(ms_vehicle_param_name(4, i, key, sizeof key) == 0);
+        double v = 0;
+        MS_CHECK(ms_vehicle_param_get(&ms_vehicle_ref8x8, key, &v) == 0);
+        MS_CHECK(ms_vehicle_param_set(&z, key, v) == 0);
+    }
+    for (size_t i = 0; i < ms_tire_param_count(); i++) {
+        double v = 0;
+        MS_CHECK(ms_tire_param_get(&ms_vehicle_ref8x8.tire, ms_tire_param_name(i), &v) == 0);
+        MS_CHECK(ms_tire_param_set(&z.tire, ms_tire_param_name(i), v) == 0);
+    }
+    MS_CHECK_MSG(memcmp(&z, &ms_vehicle_ref8x8, sizeof z) == 0,
+                 "copying every key does not reproduce the struct: a field has no key");
+}
+
+static char *slurp(const char *path)
+{
+    char err[256];
+    return ms_read_text_file(path, err, sizeof err);
+}
+
+/* Replace the first line starting with `key` (after spaces) by `repl` (NULL: delete it). */
+static char *edit(const char *text, const char *key, const char *repl)
+{
+    size_t n = strlen(text);
+    char *out = malloc(n + (repl ? strlen(repl) : 0) + 2);
+    const char *p = text;
+    char *o = out;
+    int done = 0;
+    while (*p) {
+        const char *nl = strchr(p, '\n');
+        size_t len = nl ? (size_t)(nl - p + 1) : strlen(p);
+        const char *s = p;
+        while (*s == ' ')
+            s++;
+        size_t kl = strlen(key);
+        if (!done && !strncmp(s, key, kl) && (s[kl] == ' ' || s[kl] == '=')) {
+            done = 1;
+            if (repl) {
+                strcpy(o, repl);
+                o += strlen(repl);
+                *o++ = '\n';
+            }
+        } else {
+            memcpy(o, p, len);
+            o += len;
+        }
+        p += len;
+    }
+    *o = '\0';
+    return out;
+}
+
+/* A .tir with a missing or non-numeric key is rejected naming the key. */
+static void test_tir_errors(void)
+{
+    char *t = slurp("data/ref8x8.tir");
+    MS_CHECK(t != NULL);
+    if (!t)
+        return;
+    ms_tire_params tp;
+    char err[512];
+    MS_CHECK(ms_tirfile_parse(t, "ref", &tp, err, sizeof err) == 0);
+    const char *keys[] = { "PKY1", "FNOMIN", "LKY", "RBY1", "QSY1", "PTY2" };
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+        char *m = edit(t, keys[i], NULL);
+        MS_CHECK(ms_tirfile_parse(m, "t.tir", &tp, err, sizeof err) == -1);
+        MS_CHECK_MSG(strstr(err, "missing") && strstr(err, keys[i]), "missing %s: '%s'", keys[i], err);
+        free(m);
+        char repl[64];
+        snprintf(repl, sizeof repl, "%s = abc $comment", keys[i]);
+        m = edit(t, keys[i], repl);
+        MS_CHECK(ms_tirfile_parse(m, "t.tir", &tp, err, sizeof err) == -1);
+        MS_CHECK_MSG(strstr(err, "not a number") && strstr(err, keys[i]), "non-numeric %s: '%s'", keys[i], err);
+        free(m);
+    }
+    char *m = edit(t, "PKY1", "PKY1 = 10.289");
+    MS_CHECK(ms_tirfile_parse(m, "t.tir", &tp, err, sizeof err) == -1);
+    MS_CHECK(strstr(err, "PKY1") != NULL);
+    free(m);
+    m = edit(t, "PROPERTY_FILE_FORMAT", "PROPERTY_FILE_FORMAT = 'MF62'");
+    MS_CHECK(ms_tirfile_parse(m, "t.tir", &tp, err, sizeof err) == -1);
+    free(m);
+    /* case-insensitive keys and trailing comments, as tools write them */
+    m = edit(t, "PCY1", "pcy1 = 1.5 $ shape");
+    MS_CHECK(ms_tirfile_parse(m, "t.tir", &tp, err, sizeof err) == 0);
+    MS_CHECK(tp.pcy1 == (ms_real)1.5);
+    free(m);
+    MS_CHECK(ms_tirfile_load("data/does-not-exist.tir", &tp, err, sizeof err) == -1);
+    free(t);
+}
+
+/* Vehicle files: missing, unknown, duplicate, non-numeric keys and out-of-range values are named. */
+static void test_veh_errors(void)
+{
+    char *t = slurp("data/ref8x8.veh");
+    MS_CHECK(t != NULL);
+    if (!t)
+        return;
+    ms_vehicle_params p = ms_vehicle_ref8x8;
+    char err[512];
+    MS_CHECK(ms_vehfile_parse(t, "v", "data", &p, err, sizeof err) == 0);
+    struct {
+        const char *key, *repl, *expect;
+    } cases[] = {
+        { "mass_kg", NULL, "missing key mass_kg" },
+        { "mass_kg", "mass_kg = heavy", "not a number" },
+        { "mass_kg", "mass_kg = -5", "mass_kg" },
+        { "mass_kg", "mas_kg = 24500", "unknown key 'mas_kg'" },
+        { "cog_height_m", "cog_height_m = 1.35\ncog_height_m = 1.4", "given twice" },
+        { "n_axles", "n_axles = 7", "n_axles" },
+        { "n_axles", "n_axles = 3", "[axle4] but n_axles = 3" },
+        { "track_m", NULL, "missing key track_m in [axle1]" },
+        { "x_m", "x_m = -3.0", "axle1.x_m" },
+        { "file", "file = nothere.tir", "nothere.tir" },
+        { "file", "name = x.tir", "unknown key 'name' in [tire]" },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char *m = edit(t, cases[i].key, cases[i].repl);
+        ms_vehicle_params q = ms_vehicle_ref8x8;
+        MS_CHECK_MSG(ms_vehfile_parse(m, "v", "data", &q, err, sizeof err) == -1, "case %zu accepted", i);
+        MS_CHECK_MSG(strstr(err, cases[i].expect) != NULL, "case %zu: '%s' lacks '%s'", i, err, cases[i].expect);
+        MS_CHECK(memcmp(&q, &ms_vehicle_ref8x8, sizeof q) == 0);   /* unchanged on error */
+        free(m);
+    }
+    free(t);
+}
+
+/* A written vehicle file reads back to the same vehicle; param_set names keys. */
+static void test_write_roundtrip(void)
+{
+    ms_vehicle_params p = ms_vehicle_ref8x8;
+    MS_CHECK(ms_vehicle_param_set(&p, "axle2.x_m", 1.1) == 0);
+    MS_CHECK(ms_vehicle_param_set(&p, "tire.LKY", 0.9) == 0);
+    MS_CHECK(ms_vehicle_param_set(&p, "roll_stiffness_nm_per_rad", 7.0e5) == 0);
+    MS_CHECK(ms_vehicle_param_set(&p, "no_such_key", 1) == -1);
+    MS_CHECK(ms_vehicle_param_set(&p, "axle9.x_m", 1) == -1);
+    MS_CHECK(ms_vehicle_param_set(&p, "tire.NOPE", 1) == -1);
+    MS_CHECK(p.axle[1].x_m == (ms_real)1.1 && p.tire.lky == (ms_real)0.9);
+    char path[128], err[512];
+    snprintf(path, sizeof path, "build/test_vehfile_%ld.veh", (long)getpid());
+    MS_CHECK(ms_vehfile_write(path, &p, NULL, err, sizeof err) == 0);
+    ms_vehicle_params q = ms_vehicle_ref8x8;   /* tire comes from here (no [tire] section written) */
+    q.tire.lky = (ms_real)0.9;
+    MS_CHECK_MSG(ms_vehfile_load(path, &q, err, sizeof err) == 0, "%s", err);
+    char why[256];
+    MS_CHECK_MSG(same_vehicle(&p, &q, why, sizeof why), "round trip differs: %s", why);
+    remove(path);
+}
+
+int main(void)
+{
+    MS_RUN(test_shipped_files_are_default);
+    MS_RUN(test_tir_errors);
+    MS_RUN(test_veh_errors);
+    MS_RUN(test_write_roundtrip);
+    return ms_test_finish();
+}
