@@ -32,3 +32,11 @@ TESTS += $(BUILD)/tests/golden/test_golden_codec
 TESTS_M32 += $(BUILD)/tests/golden/test_golden_codec
 $(BUILD)/tests/golden/test_golden_codec: $(call obj,tests/golden/test_golden_codec.c tests/golden/golden_codec.c) $(LIBCORE)
 	$(LINK)
+
+# The fuzz target: replayed on the committed corpus as a test here, fuzzed for
+# a bounded time with clang's libFuzzer by tests/can/fuzz.sh.
+TESTS += $(BUILD)/tests/can/fuzz_replay
+TESTS_M32 += $(BUILD)/tests/can/fuzz_replay
+TEST_SCRIPTS += tests/can/fuzz.sh
+$(BUILD)/tests/can/fuzz_replay: $(call obj,tests/can/fuzz_replay.c tests/can/fuzz_can.c) $(LIBCORE)
+	$(LINK)
