@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_plots.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
@@ -35,7 +36,8 @@ static void turn_usage(FILE *f)
             "  --dt S                model step, s (default %g; allowed 1e-5..0.02)\n"
             "  --steer-period-ms MS  steering core period, ms (default 10)\n"
             "  --csv FILE            write the time series (CSV, units in the header)\n"
-            "  --csv-interval S      CSV sample interval, s (default 0.05)\n"
+            "  --csv-interval S      CSV (and SVG) sample interval, s (default 0.05)\n"
+            "  --svg FILE            plot: wheel paths, fitted circles, time plots (SVG)\n"
             "  --allow-unsteady      print the figures even when the window is not steady\n"
             "  --help                this text\n"
             "output: key=value lines (radius_mm, radius_lsq_mm, radius_cog_mm, max_slip_deg,\n"
@@ -70,7 +72,7 @@ int steersim_turn_main(int argc, char **argv)
     ms_turn_opts o;
     ms_turn_opts_default(&o);
     ms_vehicle_params vp = ms_vehicle_ref8x8;
-    const char *angles = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL;
+    const char *angles = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL, *svg = NULL;
     double csv_interval = 0.05, v;
     int allow_unsteady = 0;
     char err[1024];
@@ -127,6 +129,8 @@ int steersim_turn_main(int argc, char **argv)
             o.steer_period_us = (uint32_t)lround(v * 1000.0);
         } else if (!strcmp(a, "--csv")) {
             csv = val;
+        } else if (!strcmp(a, "--svg")) {
+            svg = val;
         } else if (!strcmp(a, "--csv-interval")) {
             if (parse_num(a, val, 0.0, 3600.0, &csv_interval))
                 return 2;
@@ -197,7 +201,7 @@ int steersim_turn_main(int argc, char **argv)
 
     ms_trace tr;
     ms_trace_sample *buf = NULL;
-    if (csv) {
+    if (csv || svg) {
         size_t cap = (size_t)(o.duration_s / (csv_interval > o.dt_s ? csv_interval : o.dt_s)) + 4;
         buf = malloc(cap * sizeof *buf);
         if (!buf) {
@@ -215,7 +219,7 @@ int steersim_turn_main(int argc, char **argv)
         free(buf);
         return 2;
     }
-    ms_turn_status st = ms_turn_run_local(&vp, &o, mdeg, csv ? &tr : NULL, &r);
+    ms_turn_status st = ms_turn_run_local(&vp, &o, mdeg, (csv || svg) ? &tr : NULL, &r);
     if (st != MS_TURN_OK) {
         fprintf(stderr, "steersim turn: %s: %s%s%s\n", ms_turn_status_name(st), r.field ? r.field : "?",
                 st == MS_TURN_E_MODEL ? ": " : "",
@@ -232,6 +236,14 @@ int steersim_turn_main(int argc, char **argv)
         if (tr.dropped)
             fprintf(stderr, "steersim turn: warning: %zu trace samples did not fit\n", tr.dropped);
         fprintf(stderr, "steersim turn: wrote %zu samples to %s\n", tr.n, csv);
+    }
+    if (svg) {
+        if (ms_plot_turn_svg(svg, &tr, &r, &vp, o.window_start_s, "steersim turn", err, sizeof err) != 0) {
+            fprintf(stderr, "steersim turn: --svg: %s\n", err);
+            free(buf);
+            return 1;
+        }
+        fprintf(stderr, "steersim turn: wrote %s\n", svg);
     }
     free(buf);
 
