@@ -6,3 +6,10 @@ TESTS += $(BUILD)/tests/test_ga
 $(BUILD)/tests/test_ga: $(call obj,tests/ga/test_ga.c) $(GA_CORE_OBJS)
 	$(LINK)
 SIM_SRCS += sim/ms_cfgfile.c sim/ms_prob_turn.c sim/ms_prob_dlc.c sim/ms_prob_calib.c
+
+# The problems need the maneuvers: linked against the libraries.
+TESTS += $(BUILD)/tests/test_ga_problems
+$(BUILD)/tests/test_ga_problems: $(call obj,tests/ga/test_ga_problems.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
+
+TEST_SCRIPTS += tests/ga/test_steeropt.sh

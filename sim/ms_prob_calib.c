@@ -9,12 +9,12 @@
 const double ms_calib_target[MS_CALIB_FIGURES] = {7432.84, 4.6, 0.202, 3.658};
 const double ms_calib_scale[MS_CALIB_FIGURES] = {1.0, 0.01, 0.001, 0.01};
 
-static const char *const gene_names[MS_CALIB_GENES] = {"track_m", "tire.lky", "cog_height_m",
-                                                       "roll_stiffness_nm_per_rad"};
+static const char *const gene_names[MS_CALIB_GENES] = {"track_m", "axle_x_scale", "tire.lky",
+                                                       "cog_height_m", "roll_stiffness_nm_per_rad"};
 static const char *const fig_names[MS_CALIB_FIGURES] = {"radius_mm", "max_slip_deg", "lat_acc_body_g",
                                                         "roll_deg"};
-static const double glo[MS_CALIB_GENES] = {2.20, 0.50, 1.00, 3.0e5};
-static const double ghi[MS_CALIB_GENES] = {2.60, 1.60, 1.70, 1.5e6};
+static const double glo[MS_CALIB_GENES] = {2.20, 0.85, 0.50, 1.00, 3.0e5};
+static const double ghi[MS_CALIB_GENES] = {2.60, 1.15, 2.50, 1.70, 1.5e6};
 
 const char *ms_calib_gene_name(unsigned k) { return k < MS_CALIB_GENES ? gene_names[k] : "?"; }
 const char *ms_calib_figure_name(unsigned i) { return i < MS_CALIB_FIGURES ? fig_names[i] : "?"; }
@@ -34,19 +34,23 @@ bool ms_prob_calib_init(ms_prob_calib *c, const ms_vehicle_params *base, const m
 void ms_prob_calib_apply(const ms_prob_calib *c, const double *g, ms_vehicle_params *out)
 {
     *out = c->base;
-    for (unsigned a = 0; a < out->n_axles; a++)
+    /* the axle positions scale about the CoG, relative to the base vehicle's */
+    for (unsigned a = 0; a < out->n_axles; a++) {
         out->axle[a].track_m = (ms_real)g[0];
-    out->tire.lky = (ms_real)g[1];
-    out->cog_height_m = (ms_real)g[2];
-    out->roll_stiffness_nm_per_rad = (ms_real)g[3];
+        out->axle[a].x_m = (ms_real)((double)c->base.axle[a].x_m * g[1]);
+    }
+    out->tire.lky = (ms_real)g[2];
+    out->cog_height_m = (ms_real)g[3];
+    out->roll_stiffness_nm_per_rad = (ms_real)g[4];
 }
 
 void ms_prob_calib_current(const ms_prob_calib *c, double *g)
 {
     g[0] = (double)c->base.axle[0].track_m;
-    g[1] = (double)c->base.tire.lky;
-    g[2] = (double)c->base.cog_height_m;
-    g[3] = (double)c->base.roll_stiffness_nm_per_rad;
+    g[1] = 1.0;
+    g[2] = (double)c->base.tire.lky;
+    g[3] = (double)c->base.cog_height_m;
+    g[4] = (double)c->base.roll_stiffness_nm_per_rad;
 }
 
 ms_turn_status ms_prob_calib_figures(const ms_prob_calib *c, const double *g, double *fig, double *fitness)

@@ -5,14 +5,20 @@
  * lateral acceleration 0.202 g (read as the body-fixed accelerometer value,
  * REFERENCE-VEHICLE.md) and roll 3.658 deg.  The unknown parameters fitted:
  *
- *   track_m (all axles)        [2.20, 2.60] m   sets the curb point's offset, so the radius
- *   tire.lky                   [0.50, 1.60]     cornering stiffness: the slip angles
+ *   track_m (all axles)        [2.20, 2.60] m   the curb point's lateral offset: the radius
+ *   axle_x_scale               [0.85, 1.15]     all axle positions x_i scaled about the CoG:
+ *                                               the turn centre and the curb point's
+ *                                               longitudinal offset, so the ratio of the
+ *                                               CoG radius (lateral acceleration) to the
+ *                                               curb radius
+ *   tire.lky                   [0.50, 2.50]     cornering-stiffness scale: the slip angles
  *   cog_height_m               [1.00, 1.70] m   roll moment and load transfer
  *   roll_stiffness_nm_per_rad  [3e5, 1.5e6]     roll angle, hence g sin(roll) in the
  *                                               body-fixed lateral acceleration
  *
- * Four figures, four parameters, each with a dominant effect on one figure;
- * everything else keeps its documented estimate (docs/model.md).
+ * Each has a dominant effect on one figure (the radius has two, through the
+ * curb point's two offsets); everything else keeps its documented estimate
+ * (docs/model.md).
  * Fitness = -sum_i ((figure_i - target_i) / scale_i)^2 with scales 1 mm,
  * 0.01 deg, 0.001 g, 0.01 deg (the published figures' last digit).
  */
@@ -23,7 +29,7 @@
 #include "ms_turn.h"
 #include "ms_vehicle.h"
 
-#define MS_CALIB_GENES 4
+#define MS_CALIB_GENES 5
 #define MS_CALIB_FIGURES 4
 
 typedef struct {

@@ -1021,10 +1021,11 @@ static int cmd_calibrate(int argc, char **argv)
     c.set.selection = MS_GA_SEL_TOURNAMENT;
     c.set.mating = MS_GA_MATE_SBX;
     c.set.mutation = MS_GA_MUT_POLYNOMIAL;
-    c.set.max_gen = 30;
-    c.set.stall_gen = 15;
+    c.set.pop = 40;
+    c.set.max_gen = 60;
+    c.set.stall_gen = 30;
     calib_app ca;
-    ca.polish = 60;
+    ca.polish = 300;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         const int r = parse_common(argc, argv, &i, &c);
@@ -1035,10 +1036,12 @@ static int cmd_calibrate(int argc, char **argv)
         unsigned long long u;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: steeropt calibrate [--polish N] [options]\n"
-                   "Fit the reference vehicle's unknown parameters (track, tire cornering-stiffness\n"
-                   "scale, CoG height, roll stiffness) so that the original configuration reproduces\n"
+                   "Fit the reference vehicle's unknown parameters (track, axle-position scale, tire\n"
+                   "cornering-stiffness scale, CoG height, roll stiffness) so that the original\n"
+                   "configuration reproduces\n"
                    "METHOD.md 1.1 (7432.84 mm, 4.6 deg, 0.202 g, 3.658 deg).  Defaults: tournament,\n"
-                   "sbx, polynomial, 30 generations, then N (default 60) Nelder-Mead turn runs.\n%s",
+                   "sbx, polynomial, population 40, 60 generations, then N (default 300) Nelder-Mead\n"
+                   "turn runs from the GA's best.\n%s",
                    common_help);
             return 0;
         } else if (!strcmp(o, "--polish")) {

@@ -1,0 +1,236 @@
+/* test_ga_problems.c - the turning, lane-change and calibration problems' rules
+ * (no simulation: hooks, limits, fitness formula) and the configuration file. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "ms_cfgfile.h"
+#include "ms_prob_calib.h"
+#include "ms_prob_dlc.h"
+#include "ms_prob_turn.h"
+#include "ms_test.h"
+
+static int on_grid(double x, double step) { return fabs(x / step - round(x / step)) < 1e-6; }
+
+static int turn_valid(const ms_prob_turn *t, const double *g, char *why, size_t len)
+{
+    for (int k = 0; k < 8; k++) {
+        if (g[k] < t->lo[k] - 1e-12 || g[k] > t->hi[k] + 1e-12 || !on_grid(g[k], 0.1)) {
+            snprintf(why, len, "%s = %.17g outside Table 4.2 [%g, %g] or off the grid", ms_turn_gene_name((unsigned)k),
+                     g[k], t->lo[k], t->hi[k]);
+            return 0;
+        }
+    }
+    for (int a = 0; a < 4; a++)
+        if (!(fabs(g[a + 4]) < fabs(g[a]))) {
+            snprintf(why, len, "axle %d: |outer| %g not below |inner| %g", a + 1, g[a + 4], g[a]);
+            return 0;
+        }
+    return 1;
+}
+
+static void test_turn_limits_table_4_2(void)
+{
+    ms_prob_turn t;
+    ms_turn_opts o;
+    ms_turn_opts_default(&o);
+    MS_CHECK(ms_prob_turn_init(&t, &ms_vehicle_ref8x8, &o, MS_TURN_FIT_BIASED, 0.5));
+    static const double lo[8] = {-30, -15, 5, 20, -28, -13, 3, 18}, hi[8] = {-20, -5, 15, 30, -18, -3, 13, 28};
+    for (int k = 0; k < 8; k++) {
+        MS_CHECK_NEAR(t.lo[k], lo[k], 0);
+        MS_CHECK_NEAR(t.hi[k], hi[k], 0);
+        MS_CHECK_NEAR(t.grid[k], 0.1, 0);
+    }
+    MS_CHECK(!ms_prob_turn_init(&t, &ms_vehicle_ref8x8, &o, MS_TURN_FIT_BIASED, 1.5));
+    ms_vehicle_params three = ms_vehicle_ref8x8;
+    three.n_axles = 3;
+    MS_CHECK(!ms_prob_turn_init(&t, &three, &o, MS_TURN_FIT_BIASED, 0.5));
+}
+
+static void test_turn_hooks_keep_rules(void)
+{
+    ms_prob_turn t;
+    ms_turn_opts o;
+    ms_turn_opts_default(&o);
+    ms_prob_turn_init(&t, &ms_vehicle_ref8x8, &o, MS_TURN_FIT_BIASED, 0.5);
+    ms_ga_problem p;
+    ms_prob_turn_problem(&t, &p);
+    MS_CHECK(p.n_genes == 8 && p.n_cut_points == 3 && p.cut_points[0] == 2 && p.cut_points[1] == 4 &&
+             p.cut_points[2] == 6 && p.station_stride == 4);
+    ms_rng r;
+    ms_rng_seed(&r, 5);
+    char why[200];
+    int bad = 0;
+    double min_outer_gap = 1e9;
+    double seen_lo[8], seen_hi[8];
+    for (int k = 0; k < 8; k++) {
+        seen_lo[k] = 1e9;
+        seen_hi[k] = -1e9;
+    }
+    for (int n = 0; n < 20000; n++) {
+        double g[8];
+        p.init(p.ctx, &r, g);
+        if (!turn_valid(&t, g, why, sizeof why) && bad++ == 0)
+            MS_CHECK_MSG(0, "init: %s", why);
+        for (int k = 0; k < 8; k++) {
+            seen_lo[k] = fmin(seen_lo[k], g[k]);
+            seen_hi[k] = fmax(seen_hi[k], g[k]);
+        }
+        /* reset of each gene keeps the rule without touching the partner */
+        const uint32_t k = (uint32_t)ms_rng_below(&r, 8);
+        const double partner = g[k < 4 ? k + 4 : k - 4];
+        p.reset_gene(p.ctx, &r, g, k);
+        MS_CHECK(g[k < 4 ? k + 4 : k - 4] == partner);
+        if (!turn_valid(&t, g, why, sizeof why) && bad++ == 0)
+            MS_CHECK_MSG(0, "reset of %s: %s", ms_turn_gene_name(k), why);
+        /* gauss then clamp/snap (the engine's job) then repair */
+        p.gauss_gene(p.ctx, &r, g, k);
+        MS_CHECK(fabs(g[k]) <= 27.0);
+        for (uint32_t j = 0; j < 8; j++)
+            g[j] = ms_ga_snap(&p, j, g[j]);
+        p.repair(p.ctx, &r, g);
+        if (!turn_valid(&t, g, why, sizeof why) && bad++ == 0)
+            MS_CHECK_MSG(0, "gauss+repair of %s: %s", ms_turn_gene_name(k), why);
+        for (int a = 0; a < 4; a++)
+            min_outer_gap = fmin(min_outer_gap, fabs(g[a]) - fabs(g[a + 4]));
+        /* an individual broken on purpose is repaired */
+        g[0] = -20.0;
+        g[4] = -28.0;
+        p.repair(p.ctx, &r, g);
+        if (!turn_valid(&t, g, why, sizeof why) && bad++ == 0)
+            MS_CHECK_MSG(0, "repair: %s", why);
+    }
+    MS_CHECK_EQ_INT(bad, 0);
+    MS_CHECK(min_outer_gap >= 0.1 - 1e-9);
+    /* the initial draw covers the limits (inner genes reach both ends) */
+    for (int k = 0; k < 4; k++) {
+        MS_CHECK_NEAR(seen_lo[k], t.lo[k], 1e-9);
+        MS_CHECK_NEAR(seen_hi[k], t.hi[k], 1e-9);
+    }
+}
+
+static void test_turn_fitness_formula(void)
+{
+    /* eq. 4.8-4.10: J = 0 at 7000 mm and 3 deg; each term normalised */
+    MS_CHECK_NEAR(ms_prob_turn_biased(0.5, 7000.0, 3.0), 0.0, 1e-15);
+    MS_CHECK_NEAR(ms_prob_turn_biased(1.0, 6000.0, 9.0), 1.0, 1e-12);
+    MS_CHECK_NEAR(ms_prob_turn_biased(0.0, 6000.0, 1.0), 1.0, 1e-12);
+    MS_CHECK_NEAR(ms_prob_turn_biased(0.5, 7432.84, 4.6), 0.5 * -0.43284 + 0.5 * -0.8, 1e-12);
+    MS_CHECK_NEAR(ms_prob_turn_biased(0.7, 7432.84, 4.6), 0.7 * -0.43284 + 0.3 * -0.8, 1e-12);
+    int32_t mdeg[8];
+    const double g[8] = {-27.0, -13.7, 13.7, 27.0, -23.0, -8.4, 8.4, 23.0};
+    ms_prob_turn_mdeg(g, mdeg);
+    MS_CHECK(mdeg[0] == -27000 && mdeg[1] == -13700 && mdeg[5] == -8400 && mdeg[7] == 23000);
+}
+
+static void test_dlc_gene_rules(void)
+{
+    ms_prob_dlc d;
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    MS_CHECK(ms_prob_dlc_init(&d, &ms_vehicle_ref8x8, &o, NULL));
+    ms_ga_problem p;
+    ms_prob_dlc_problem(&d, &p);
+    MS_CHECK_EQ_INT(p.n_genes, 7);
+    ms_rng r;
+    ms_rng_seed(&r, 9);
+    int bad = 0;
+    for (int n = 0; n < 5000; n++) {
+        double g[7];
+        p.init(p.ctx, &r, g);
+        ms_lane_params lp;
+        ms_prob_dlc_params(g, &lp);
+        ms_lane_check why;
+        if (!ms_lane_params_in_gene_range(&lp, &why) && bad++ == 0)
+            MS_CHECK_MSG(0, "init gave %s outside the construction rule (%s)", ms_lane_param_name(why.param), why.rule);
+        for (int k = 0; k < 7; k++)
+            if (!on_grid(g[k], 0.01) && bad++ == 0)
+                MS_CHECK_MSG(0, "gene %s = %.17g off the 0.01 grid", ms_dlc_gene_name((unsigned)k), g[k]);
+        MS_CHECK_NEAR(lp.b1, 3.25, 0);
+        /* reset redraws the gene by its rule from its current predecessor (genes that
+         * depend on it keep their values, as in the thesis) */
+        const uint32_t k = (uint32_t)ms_rng_below(&r, 7);
+        p.reset_gene(p.ctx, &r, g, k);
+        static const double rel_lo[7] = {3.0, 0.0, 0.15, 3.0, 1.25, 0.0, 0.4};
+        static const double rel_hi[7] = {4.2, 1.0, 0.95, 4.2, 1.75, 1.0, 1.0};
+        const double base[7] = {0.0, g[0], 3.25, 0.0, g[2], g[3], g[4]};
+        const double rel = g[k] - base[k];
+        if (!(rel >= rel_lo[k] - 0.005 && rel <= rel_hi[k] + 0.005) && bad++ == 0)
+            MS_CHECK_MSG(0, "reset of %s gave %g from its predecessor (rule [%g, %g])", ms_dlc_gene_name(k), rel,
+                         rel_lo[k], rel_hi[k]);
+    }
+    MS_CHECK_EQ_INT(bad, 0);
+}
+
+static void test_calib_targets_and_apply(void)
+{
+    MS_CHECK_NEAR(ms_calib_target[0], 7432.84, 0);
+    MS_CHECK_NEAR(ms_calib_target[1], 4.6, 0);
+    MS_CHECK_NEAR(ms_calib_target[2], 0.202, 0);
+    MS_CHECK_NEAR(ms_calib_target[3], 3.658, 0);
+    ms_prob_calib c;
+    ms_turn_opts o;
+    ms_turn_opts_default(&o);
+    MS_CHECK(ms_prob_calib_init(&c, &ms_vehicle_ref8x8, &o));
+    double g[MS_CALIB_GENES];
+    ms_prob_calib_current(&c, g);
+    ms_vehicle_params vp;
+    ms_prob_calib_apply(&c, g, &vp);
+    MS_CHECK(!memcmp(&vp, &ms_vehicle_ref8x8, sizeof vp)); /* current values reproduce the base */
+    for (int k = 0; k < MS_CALIB_GENES; k++)
+        MS_CHECK_MSG(g[k] >= c.lo[k] && g[k] <= c.hi[k], "built-in %s = %g outside its fit bounds",
+                     ms_calib_gene_name((unsigned)k), g[k]);
+}
+
+static void test_cfgfile_roundtrip_and_errors(void)
+{
+    char path[] = "/tmp/ms_cfgXXXXXX";
+    const int fd = mkstemp(path);
+    if (fd < 0) {
+        ms_test_skip("mkstemp failed");
+        return;
+    }
+    close(fd);
+    const ms_maxangles a = {4, {-27300, -13700, 13700, 27000, -23001, -8390, 8390, 23000}};
+    MS_CHECK(ms_cfgfile_write(path, &a, "x_fitness = 0.5\n# a comment") == 0);
+    ms_maxangles b;
+    char err[300] = "";
+    MS_CHECK_MSG(ms_cfgfile_load(path, &b, err, sizeof err) == 0, "%s", err);
+    MS_CHECK(b.n_axles == 4 && !memcmp(a.thesis_mdeg, b.thesis_mdeg, sizeof a.thesis_mdeg));
+    unlink(path);
+    const char *hdr = "format = multisteer-maxangles 1\naxles = 2\n";
+    char text[512];
+    snprintf(text, sizeof text, "%sL1 = -27\nL2 = 13.7\nR1 = -23\nR2 = 8.39 # trailing comment\n", hdr);
+    MS_CHECK(ms_cfgfile_parse(text, "t", &b, err, sizeof err) == 0 && b.n_axles == 2 && b.thesis_mdeg[3] == 8390);
+    struct {
+        const char *body, *needle;
+    } bad[] = {
+        {"L1 = -27\nL2 = 13.7\nR1 = -23\n", "missing R2"},
+        {"L1 = -27\nL1 = -26\nL2 = 1\nR1 = -23\nR2 = 1\n", "twice"},
+        {"L1 = -27.0001\nL2 = 13.7\nR1 = -23\nR2 = 8\n", "3 decimals"},
+        {"L1 = -27\nL2 = 13.7\nR1 = -23\nR2 = 8\nL3 = 4\n", "L3 given"},
+        {"L1 = -27\nL2 = abc\nR1 = -23\nR2 = 8\n", "L2 = 'abc'"},
+        {"L1 = -27\nL2 = 13.7\nR1 = -23\nR2 = 8\nspeed = 3\n", "unknown key 'speed'"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(text, sizeof text, "%s%s", hdr, bad[i].body);
+        err[0] = '\0';
+        MS_CHECK_MSG(ms_cfgfile_parse(text, "t", &b, err, sizeof err) != 0 && strstr(err, bad[i].needle),
+                     "case %zu: error '%s' should mention '%s'", i, err, bad[i].needle);
+    }
+    MS_CHECK(ms_cfgfile_parse("axles = 4\n", "t", &b, err, sizeof err) != 0 && strstr(err, "format"));
+    MS_CHECK(ms_cfgfile_parse("format = multisteer-maxangles 2\n", "t", &b, err, sizeof err) != 0);
+}
+
+int main(void)
+{
+    MS_RUN(test_turn_limits_table_4_2);
+    MS_RUN(test_turn_hooks_keep_rules);
+    MS_RUN(test_turn_fitness_formula);
+    MS_RUN(test_dlc_gene_rules);
+    MS_RUN(test_calib_targets_and_apply);
+    MS_RUN(test_cfgfile_roundtrip_and_errors);
+    return ms_test_finish();
+}

@@ -1,0 +1,175 @@
+#!/bin/bash
+# steeropt end to end: determinism across thread counts, resume after SIGKILL and
+# after Ctrl-C (bit-identical to an uninterrupted run), the six presets and the
+# lane change (shortened), the configuration file, usage errors.
+# Output protocol: PASS/FAIL/SKIPPED lines (tests/run_tests.sh).
+SO=build/steeropt
+T=$(mktemp -d /tmp/ms_steeropt.XXXXXX) || exit 2
+trap 'rm -rf "$T"' EXIT
+
+pass() { echo "PASS $1"; }
+fail() { echo "FAIL $1: $2"; }
+
+if [ ! -x "$SO" ]; then
+  echo "FAIL steeropt_built: $SO missing (make programs)"; exit 1
+fi
+
+key() { grep "^$2=" "$1" | head -1 | cut -d= -f2-; }
+
+# Lines that must match between two runs of the same seed (everything but timing).
+results() { grep -vE '^(threads|wall_s|evals_per_s|csv|fitness_svg|best_config|turn_svg|turn_csv|dlc_svg|best_params_file|calibrated_file)=|^plots:' "$1"; }
+
+# 1. same seed, 1 thread vs 2 threads: identical CSV, checkpoint and results (real turn)
+$SO turn --pop 6 --max-gen 3 --seed 11 --threads 1 --quiet --out "$T/t1" > "$T/t1.txt" 2> "$T/t1.err"
+r1=$?
+$SO turn --pop 6 --max-gen 3 --seed 11 --threads 2 --quiet --out "$T/t2" > "$T/t2.txt" 2> "$T/t2.err"
+r2=$?
+if [ $r1 -ne 0 ] || [ $r2 -ne 0 ]; then
+  fail turn_threads_bit_identical "exit $r1/$r2: $(cat "$T/t1.err" "$T/t2.err" | head -3)"
+elif cmp -s "$T/t1/generations.csv" "$T/t2/generations.csv" && cmp -s "$T/t1/checkpoint.txt" "$T/t2/checkpoint.txt" \
+     && diff <(results "$T/t1.txt") <(results "$T/t2.txt") > /dev/null; then
+  pass turn_threads_bit_identical
+else
+  fail turn_threads_bit_identical "1-thread and 2-thread runs differ"
+fi
+
+# 2. evaluation count n = P + (P-1) G and the reported fields
+ev=$(key "$T/t1.txt" evaluations); g=$(key "$T/t1.txt" generations)
+if [ "$ev" = "$((6 + 5 * g))" ] && [ "$g" = 3 ] && [ "$(key "$T/t1.txt" termination)" = max-gen ] \
+   && [ -n "$(key "$T/t1.txt" radius_mm)" ] && [ -n "$(key "$T/t1.txt" best_L1)" ] \
+   && [ -n "$(key "$T/t1.txt" original_radius_mm)" ]; then
+  pass turn_evaluation_count_and_report
+else
+  fail turn_evaluation_count_and_report "evaluations=$ev generations=$g"
+fi
+rows=$(($(wc -l < "$T/t1/generations.csv") - 1))
+if [ "$rows" = $((6 * 4)) ] && grep -q '<svg' "$T/t1/fitness.svg" && grep -q '<svg' "$T/t1/turn.svg"; then
+  pass turn_output_files
+else
+  fail turn_output_files "csv rows $rows (want 24) or SVG missing"
+fi
+
+# 3. best.cfg holds the best genes (0.1 deg grid, thesis signs)
+ok=1
+for k in L1 L2 L3 L4 R1 R2 R3 R4; do
+  want=$(key "$T/t1.txt" best_$k)
+  got=$(sed -n "s/^$k = //p" "$T/t1/best.cfg")
+  awk -v a="$want" -v b="$got" 'BEGIN{exit !(a - b < 1e-9 && b - a < 1e-9)}' || ok=0
+done
+if [ $ok = 1 ] && grep -q '^format = multisteer-maxangles 1' "$T/t1/best.cfg"; then
+  pass best_cfg_matches_best_genes
+else
+  fail best_cfg_matches_best_genes "best.cfg differs from best_* lines"
+fi
+if build/steersim turn --help 2>/dev/null | grep -q -- '--config'; then
+  if build/steersim turn --config "$T/t1/best.cfg" > "$T/ss.txt" 2>&1; then
+    a=$(key "$T/ss.txt" radius_mm); b=$(key "$T/t1.txt" radius_mm)
+    if awk -v a="$a" -v b="$b" 'BEGIN{exit !(a - b < 0.01 && b - a < 0.01)}'; then
+      pass steersim_reads_best_cfg
+    else
+      fail steersim_reads_best_cfg "steersim radius $a, steeropt $b"
+    fi
+  else
+    fail steersim_reads_best_cfg "steersim turn --config failed: $(head -2 "$T/ss.txt")"
+  fi
+else
+  echo "SKIPPED steersim_reads_best_cfg: steersim turn has no --config option yet"
+fi
+
+# 4. resume after SIGKILL ends bit-identical to an uninterrupted run (synthetic problem,
+#    slowed so the kill lands part-way)
+SPH="sphere --pop 12 --max-gen 40 --stall-gen 0 --seed 5 --selection roulette --mutation gauss --eval-delay-us 3000 --threads 2 --quiet"
+$SO $SPH --out "$T/full" > "$T/full.txt" 2>/dev/null
+$SO $SPH --out "$T/kill" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do
+  gen=$(sed -n 's/^generation //p' "$T/kill/checkpoint.txt" 2>/dev/null)
+  [ -n "$gen" ] && [ "$gen" -ge 8 ] && break
+  sleep 0.05
+done
+kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+gen=$(sed -n 's/^generation //p' "$T/kill/checkpoint.txt" 2>/dev/null)
+if [ -z "$gen" ] || [ "$gen" -ge 40 ]; then
+  fail resume_after_sigkill "the kill did not land part-way (generation '$gen')"
+else
+  $SO sphere --resume "$T/kill" --quiet --threads 1 > "$T/kill.txt" 2> "$T/kill.err"
+  if cmp -s "$T/full/generations.csv" "$T/kill/generations.csv" && cmp -s "$T/full/checkpoint.txt" "$T/kill/checkpoint.txt" \
+     && diff <(results "$T/full.txt") <(results "$T/kill.txt") > /dev/null; then
+    pass "resume_after_sigkill (killed at generation $gen)"
+  else
+    fail resume_after_sigkill "resumed run (killed at generation $gen) differs: $(diff <(results "$T/full.txt") <(results "$T/kill.txt") | head -3 | tr '\n' ' ')"
+  fi
+fi
+
+# 5. Ctrl-C stops cleanly after the current generation; the resume completes identically
+$SO $SPH --out "$T/int" > "$T/int1.txt" 2>/dev/null &
+pid=$!
+for _ in $(seq 1 200); do
+  gen=$(sed -n 's/^generation //p' "$T/int/checkpoint.txt" 2>/dev/null)
+  [ -n "$gen" ] && [ "$gen" -ge 5 ] && break
+  sleep 0.05
+done
+kill -INT $pid; wait $pid; rc=$?
+if [ $rc -eq 130 ] && [ "$(key "$T/int1.txt" termination)" = interrupted ] \
+   && [ "$(key "$T/int1.txt" generations)" = "$(sed -n 's/^generation //p' "$T/int/checkpoint.txt")" ]; then
+  $SO sphere --resume "$T/int" --quiet > "$T/int2.txt" 2>/dev/null
+  if cmp -s "$T/full/generations.csv" "$T/int/generations.csv" && diff <(results "$T/full.txt") <(results "$T/int2.txt") > /dev/null; then
+    pass sigint_stops_cleanly_and_resumes
+  else
+    fail sigint_stops_cleanly_and_resumes "resumed run differs from the uninterrupted one"
+  fi
+else
+  fail sigint_stops_cleanly_and_resumes "exit $rc, termination=$(key "$T/int1.txt" termination)"
+fi
+
+# 6. the six presets of Table 4.4 (shortened to 2 generations)
+want=( "" "pop 20, fittest-half, random, single-point, reset" "pop 40, fittest-half, random, single-point, reset"
+       "pop 20, fittest-half, random, single-point, reset" "pop 20, fittest-half, random, single-point, reset"
+       "pop 20, roulette, weighted-random, single-station, gauss" "pop 20, roulette, weighted-random, single-station, gauss" )
+bias=( "" 0.5 0.5 0.6 0.7 0.5 0.7 )
+for n in 1 2 3 4 5 6; do
+  $SO turn --run $n --max-gen 2 --seed 3 --quiet --out "$T/run$n" > "$T/run$n.txt" 2> "$T/run$n.err"
+  rc=$?
+  s=$(key "$T/run$n.txt" settings); b=$(key "$T/run$n.txt" bias)
+  p=$(echo "$s" | sed 's/^pop \([0-9]*\).*/\1/')
+  if [ $rc -eq 0 ] && [[ "$s" == "${want[$n]}"* ]] && awk -v a="$b" -v w="${bias[$n]}" 'BEGIN{exit !(a == w)}' \
+     && [ "$(key "$T/run$n.txt" evaluations)" = "$((p + (p - 1) * 2))" ]; then
+    pass "preset_run_$n"
+  else
+    fail "preset_run_$n" "exit $rc, settings '$s', bias '$b': $(head -2 "$T/run$n.err")"
+  fi
+done
+
+# 7. the lane change study runs end to end (shortened)
+$SO dlc --pop 4 --max-gen 1 --quiet --out "$T/dlc" > "$T/dlc.txt" 2> "$T/dlc.err"
+rc=$?
+if [ $rc -eq 0 ] && [ "$(key "$T/dlc.txt" evaluations)" = 7 ] && [ -n "$(key "$T/dlc.txt" cost_mm)" ] \
+   && [ -n "$(key "$T/dlc.txt" max_steer_pct)" ] && grep -q '<svg' "$T/dlc/dlc.svg"; then
+  c=$(key "$T/dlc.txt" cost_mm); f=$(key "$T/dlc.txt" best_fitness)
+  if awk -v c="$c" -v f="$f" 'BEGIN{d = c + f; exit !(d < 0.01 && d > -0.01)}'; then
+    pass dlc_runs_fitness_is_minus_cost
+  else
+    fail dlc_runs_fitness_is_minus_cost "cost $c but best fitness $f"
+  fi
+else
+  fail dlc_runs_fitness_is_minus_cost "exit $rc: $(head -2 "$T/dlc.err")"
+fi
+$SO dlc --config "$T/t1/best.cfg" --pop 4 --max-gen 1 --quiet --out "$T/dlc2" > "$T/dlc2.txt" 2>&1
+a=$(key "$T/dlc2.txt" angles_deg | cut -d, -f1); b=$(key "$T/t1.txt" best_L1)
+if awk -v a="$a" -v b="$b" 'BEGIN{exit !(a - b < 1e-9 && b - a < 1e-9)}'; then
+  pass dlc_reads_config_file
+else
+  fail dlc_reads_config_file "angles_deg L1 '$a', best.cfg L1 '$b'"
+fi
+
+# 8. usage errors name the option, the value and what is allowed; exit 2
+$SO turn --selection best --out "$T/x" > /dev/null 2> "$T/e1"; rc=$?
+if [ $rc -eq 2 ] && grep -q -- "--selection = 'best'" "$T/e1" && grep -q 'roulette' "$T/e1"; then
+  pass usage_error_names_option
+else
+  fail usage_error_names_option "exit $rc: $(cat "$T/e1")"
+fi
+$SO turn --run 7 > /dev/null 2> "$T/e2"; rc=$?
+if [ $rc -eq 2 ] && grep -q '1 .. 6' "$T/e2"; then pass usage_error_run_range; else fail usage_error_run_range "exit $rc"; fi
+$SO sphere --resume "$T/t1" > /dev/null 2> "$T/e3"; rc=$?
+if [ $rc -ne 0 ] && grep -q "problem 'turn'" "$T/e3"; then pass resume_checks_problem; else fail resume_checks_problem "exit $rc: $(cat "$T/e3")"; fi
