@@ -440,8 +440,8 @@ static void usage(FILE *o)
         "  --repeat-share P     send a share P with the previous alive counter\n"
         "  --skip-share P       send a share P with the counter skipped ahead by --skip-by\n"
         "  --skip-by K          counter jump of a skip, 2..15 (default 5: beyond steerd's max_delta)\n"
-        "  --delay-at-s T --delay-ms D     realtime: from T on, send every frame D ms late\n"
-        "  --silence-at-s T --silence-ms D send nothing for D ms from T\n"
+        "  --delay-at S --delay-ms D       realtime: from S s on, send every frame D ms late\n"
+        "  --silence-at S --silence-ms D   send nothing for D ms from S s on\n"
         "  --seed N             fault plan seed (default 1); a faulted frame is always followed\n"
         "                       by a clean one, so each fault is one event at the receiver\n"
         "Prints the maneuver report of steersim (key=value) plus plant_* and inj_* lines.\n");
@@ -555,11 +555,11 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--skip-by")) {
             if (!parse_double(v, 2, 15, &x) || x != floor(x)) return bad_value(a, v, "2..15");
             p.flt.skip_by = (unsigned)x;
-        } else if (!strcmp(a, "--delay-at-s")) {
+        } else if (!strcmp(a, "--delay-at")) {
             if (!parse_double(v, 0, 3600, &p.flt.delay_at_s)) return bad_value(a, v, "0..3600");
         } else if (!strcmp(a, "--delay-ms")) {
             if (!parse_double(v, 0, 2000, &p.flt.delay_ms)) return bad_value(a, v, "0..2000");
-        } else if (!strcmp(a, "--silence-at-s")) {
+        } else if (!strcmp(a, "--silence-at")) {
             if (!parse_double(v, 0, 3600, &p.flt.silence_at_s)) return bad_value(a, v, "0..3600");
         } else if (!strcmp(a, "--silence-ms")) {
             if (!parse_double(v, 0, 600000, &p.flt.silence_ms)) return bad_value(a, v, "0..600000");

@@ -23,6 +23,6 @@ $(BUILD)/tests/hil/mkframe: $(call obj,tests/hil/mkframe.c) $(LIBCORE)
 $(BUILD)/tests/hil/test_busmon: $(call obj,tests/hil/test_busmon.c tests/hil/busmon_check.c) $(LIBCORE)
 	$(LINK)
 
-HIL_NEEDS := $(HIL_BINS) $(BUILD)/steerplant $(BUILD)/steersim
+HIL_NEEDS := $(HIL_BINS) $(BUILD)/steerplant $(BUILD)/steersim $(BUILD)/steerd
 hil: $(HIL_NEEDS)
 	@MS_TESTS= MS_TESTS_M32= MS_TEST_SCRIPTS=tests/hil/test_hil.sh tests/run_tests.sh

@@ -2,19 +2,108 @@
 # hil_guest.sh - every HIL check, run where vcan0 ($MS_VCAN) is a real SocketCAN
 # interface (natively or in the vcan_vm.sh guest).  Prints the test protocol's
 # PASS/FAIL lines.  Writes only below $MS_HIL_TMP.  `--list` prints the names.
+#
+# steerd and steerplant run as separate processes on the bus; an independent
+# monitor (busmon) and candump -L record every frame of each scenario.
 set -u
 list="sockcan_open_bind sockcan_1000_frames_in_order sockcan_no_own_echo sockcan_exact_filter
-sockcan_extended_id hil_can_utils_roundtrip"
+sockcan_extended_id hil_can_utils_roundtrip
+hil_turn_lockstep_runs hil_turn_lockstep_equals_local hil_turn_matches_steersim hil_turn_bus_monitor
+hil_turn_candump_dbc_equals_steerd_log
+hil_dlc_lockstep_equals_local hil_dlc_completes_as_steersim hil_dlc_bus_monitor
+hil_faults_lockstep_counted hil_faults_bus_monitor
+hil_silence_safe_state hil_silence_recovery hil_delay_detected hil_realtime_bus_monitor
+hil_cansend_accepted_rejected"
 if [ "${1:-}" = --list ]; then echo $list | tr ' ' '\n'; exit 0; fi
 
 B=${MS_BUILD:-build}
 IF=${MS_VCAN:-vcan0}
 T=${MS_HIL_TMP:?MS_HIL_TMP not set: run through tests/hil/vcan_vm.sh}
+STEERD=${MS_STEERD:-$B/steerd}
+PLANT=$B/steerplant
+SIM=$B/steersim
+MON=$B/tests/hil/busmon
+DEC=$B/tests/hil/dbcdecode
+MK=$B/tests/hil/mkframe
+DBC=data/multisteer.dbc
+# Protocol timing (core/ms_proto.c, ms_steer_params_default): demand timeout
+# 50 ms, node period 10 ms.  "Safe within two periods of the timeout" means at
+# most timeout/period + 2 node cycles after the last valid demand.
+TIMEOUT_MS=50
+PERIOD_MS=10
+MAX_SAFE_CYCLES=$((TIMEOUT_MS / PERIOD_MS + 2))
+# Lockstep benches: the plant's time is virtual, so wall-clock supervision is
+# set far beyond any scheduling hiccup of the (emulated) machine; otherwise
+# steerd's rx-mode watchdog could insert steps of its own and the loop would
+# no longer be deterministic.  The real-time scenario keeps the 50 ms defaults.
+cat > "$T/lockstep_turn.cfg" <<EOC
+demand_timeout_us = 5000000
+speed_timeout_us = 5000000
+EOC
+cat > "$T/lockstep_dlc.cfg" <<EOC
+max_angles_mdeg = -29000,-16000,13700,27000,-26500,-13600,8390,23000
+demand_timeout_us = 5000000
+speed_timeout_us = 5000000
+EOC
+
 nfail=0
 pass() { echo "PASS $1"; }
 fail() { echo "FAIL $1: $2"; nfail=$((nfail + 1)); }
+check() { # name, why-if-false, test...
+  local n=$1 w=$2; shift 2
+  if "$@"; then pass "$n"; else fail "$n" "$w"; fi
+}
+kv() { sed -n "s/^$2=//p" "$1" | head -n1; }   # file key -> value
 echo "hil: mode=${MS_HIL_MODE:-?} interface=$IF kernel=$(uname -r)"
 
+# Number of CAN receive-list entries on our interface: grows when a process binds.
+rx_entries() { cat /proc/net/can/rcvlist_* 2>/dev/null | grep -c " $IF " ; }
+wait_bound() { # previous count; waits up to 10 s for a new socket on the interface
+  local i=0
+  while [ "$(rx_entries)" -le "$1" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+}
+
+# Scenario capture: candump -L and the monitor around one steerd run.
+cap_start() { # tag [busmon args]
+  local tag=$1; shift
+  local n0
+  n0=$(rx_entries)
+  candump -L -r 8388608 "$IF" > "$T/$tag.candump" 2> /dev/null &
+  cd_pid=$!
+  "$MON" --if "$IF" "$@" > "$T/$tag.mon" 2>&1 &
+  mon_pid=$!
+  wait_bound $((n0 + 1))
+}
+cap_stop() {
+  sleep 0.2
+  kill -INT "$mon_pid" 2> /dev/null; wait "$mon_pid"; mon_rc=$?
+  kill -INT "$cd_pid" 2> /dev/null; wait "$cd_pid" 2> /dev/null
+}
+steerd_start() { # tag args...
+  local tag=$1; shift
+  local n0
+  n0=$(rx_entries)
+  "$STEERD" --can "$IF" --no-rt "$@" > "$T/$tag.steerd" 2> "$T/$tag.steerd.err" &
+  sd_pid=$!
+  wait_bound "$n0"
+}
+steerd_stop() {
+  kill -INT "$sd_pid" 2> /dev/null; wait "$sd_pid"; sd_rc=$?
+}
+mon_ok() { # tag: no violation, every frame of steerd decoded
+  [ "$mon_rc" -eq 0 ] && [ "$(kv "$T/$1.mon" busmon_limit_violations)" = 0 ] &&
+    [ "$(kv "$T/$1.mon" busmon_slew_violations)" = 0 ] && [ "$(kv "$T/$1.mon" busmon_wheel)" -gt 0 ]
+}
+mon_why() { echo "busmon rc=$mon_rc: $(grep -E 'violations|bad|first_violation|busmon_wheel=' "$T/$1.mon" | tr '\n' ' ')"; }
+same_kv() { # file1 file2 key: identical printed value
+  local a b
+  a=$(kv "$1" "$3"); b=$(kv "$2" "$3")
+  [ -n "$a" ] && [ "$a" = "$b" ]
+}
+# |a - b| <= tol (awk: the shell has no floating point)
+near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && b != "" && d <= t) }'; }
+
+# ---------------------------------------------------------------------------
 # 1. the raw socket layer itself
 "$B/tests/hil/sockcan_smoke" "$IF" || true
 
@@ -24,11 +113,153 @@ dpid=$!
 sleep 0.3
 cansend "$IF" 123#DEADBEEF && cansend "$IF" 7FF#
 sleep 0.3
-kill $dpid 2>/dev/null; wait $dpid 2>/dev/null
-if grep -q " $IF 123#DEADBEEF\$" "$T/roundtrip.log" && grep -q " $IF 7FF#\$" "$T/roundtrip.log"; then
-  pass hil_can_utils_roundtrip
-else
-  fail hil_can_utils_roundtrip "candump did not show the cansend frames: $(tr '\n' ' ' < "$T/roundtrip.log")"
+kill $dpid 2> /dev/null; wait $dpid 2> /dev/null
+check hil_can_utils_roundtrip "candump did not show the cansend frames: $(tr '\n' ' ' < "$T/roundtrip.log")" \
+  eval 'grep -q " $IF 123#DEADBEEF\$" "$T/roundtrip.log" && grep -q " $IF 7FF#\$" "$T/roundtrip.log"'
+
+for p in "$STEERD" "$PLANT" "$SIM" "$MON" "$DEC" "$MK"; do
+  if [ ! -x "$p" ]; then
+    for c in $(echo $list | tr ' ' '\n' | grep '^hil_' | grep -v roundtrip); do fail "$c" "$p is not built"; done
+    exit 1
+  fi
+done
+
+# ---------------------------------------------------------------------------
+# 3. steady turn, lockstep closed loop over vcan
+"$SIM" turn > "$T/turn.sim" 2> "$T/turn.sim.err"
+"$PLANT" turn --mode local > "$T/turn.local" 2> "$T/turn.local.err"
+cap_start turn
+steerd_start turn --trigger rx --config "$T/lockstep_turn.cfg" --log "$T/turn.steerd.log"
+"$PLANT" turn --if "$IF" --mode lockstep > "$T/turn.plant" 2> "$T/turn.plant.err"
+prc=$?
+steerd_stop
+cap_stop
+calls=$(kv "$T/turn.plant" plant_provider_calls)
+check hil_turn_lockstep_runs "plant rc=$prc, $(cat "$T/turn.plant.err" | tail -n 2 | tr '\n' ' ') answers=$(kv "$T/turn.plant" plant_answers)/$calls mismatches=$(kv "$T/turn.plant" plant_answer_mismatch) steerd rc=$sd_rc" \
+  test "$prc" = 0 -a "$(kv "$T/turn.plant" plant_answers)" = "$calls" -a "$(kv "$T/turn.plant" plant_answer_mismatch)" = 0 -a "${calls:-0}" -gt 0
+# The whole report, bit for bit: the CAN loop equals the in-process core with
+# the bus encoding applied (determinism of lockstep).
+sed -n '/^plant_mode=/q;p' "$T/turn.plant" > "$T/turn.plant.report"
+sed -n '/^plant_mode=/q;p' "$T/turn.local" > "$T/turn.local.report"
+check hil_turn_lockstep_equals_local "reports differ: $(diff "$T/turn.local.report" "$T/turn.plant.report" | head -n 6 | tr '\n' ' ')" \
+  cmp -s "$T/turn.local.report" "$T/turn.plant.report"
+# Against steersim (no bus in the loop): the only difference is the wheel
+# angle's 2^-22 rad bus resolution (<= 1.2e-7 rad of rounding per wheel).  The
+# radius scales with the angles: 7.3 m * 1.2e-7 / 0.47 rad ~ 0.002 mm, slip
+# moves by the same 1.2e-7 rad = 7e-6 deg; tolerances 0.01 mm and 0.0001 deg
+# (one last printed digit) cover that with margin.  Printed equal is reported.
+r_sim=$(kv "$T/turn.sim" radius_mm); r_can=$(kv "$T/turn.plant" radius_mm)
+s_sim=$(kv "$T/turn.sim" max_slip_deg); s_can=$(kv "$T/turn.plant" max_slip_deg)
+if [ -n "$r_sim" ] && [ "$r_sim" = "$r_can" ] && [ "$s_sim" = "$s_can" ]; then
+  echo "hil: turn radius_mm=$r_can max_slip_deg=$s_can: equal to steersim to the last printed digit"
 fi
+check hil_turn_matches_steersim "steersim radius_mm=$r_sim max_slip_deg=$s_sim, over CAN $r_can $s_can" \
+  eval 'near "$r_sim" "$r_can" 0.01 && near "$s_sim" "$s_can" 0.0001'
+check hil_turn_bus_monitor "$(mon_why turn)" \
+  eval 'mon_ok turn && [ "$(kv "$T/turn.mon" busmon_wheel)" = $((4 * calls)) ] && [ "$(kv "$T/turn.mon" busmon_status)" = "$calls" ]'
+
+# candump's record, decoded with nothing but the DBC, equals steerd's log of sent commands.
+"$DEC" "$DBC" "$T/turn.candump" 2> "$T/turn.dec.err" |
+  awk '$2 ~ /^MS_WheelCmdAxle/ { ax = substr($2, 16); l = r = "";
+         for (i = 3; i <= NF; i++) { split($i, kv, "="); if (kv[1] == "AngleLeft") l = kv[2]; if (kv[1] == "AngleRight") r = kv[2] }
+         n[ax]++; printf "%d %s %.9g %.9g\n", n[ax], ax, l, r }' > "$T/turn.dbc.wheels"
+bash tests/hil/steerd_log_wheels.sh "$T/turn.steerd.log" > "$T/turn.log.wheels" 2> "$T/turn.log.err"
+nw=$(wc -l < "$T/turn.dbc.wheels")
+check hil_turn_candump_dbc_equals_steerd_log "candump/DBC gives $nw wheel frames, steerd's log $(wc -l < "$T/turn.log.wheels"): $(diff "$T/turn.log.wheels" "$T/turn.dbc.wheels" | head -n 4 | tr '\n' ' ') $(head -c 300 "$T/turn.log.err")" \
+  eval '[ "$nw" -gt 0 ] && cmp -s "$T/turn.log.wheels" "$T/turn.dbc.wheels"'
+
+# ---------------------------------------------------------------------------
+# 4. lane change, lockstep
+"$SIM" dlc > "$T/dlc.sim" 2> /dev/null
+"$PLANT" dlc --mode local > "$T/dlc.local" 2> /dev/null
+cap_start dlc
+steerd_start dlc --trigger rx --config "$T/lockstep_dlc.cfg"
+"$PLANT" dlc --if "$IF" --mode lockstep > "$T/dlc.plant" 2> "$T/dlc.plant.err"
+prc=$?
+steerd_stop
+cap_stop
+sed -n '/^plant_mode=/q;p' "$T/dlc.plant" > "$T/dlc.plant.report"
+sed -n '/^plant_mode=/q;p' "$T/dlc.local" > "$T/dlc.local.report"
+check hil_dlc_lockstep_equals_local "plant rc=$prc $(tail -n 2 "$T/dlc.plant.err" | tr '\n' ' '); $(diff "$T/dlc.local.report" "$T/dlc.plant.report" | head -n 6 | tr '\n' ' ')" \
+  eval '[ "$prc" = 0 ] && cmp -s "$T/dlc.local.report" "$T/dlc.plant.report"'
+# "Completes the course as in simulation": same verdict, the whole run simulated,
+# same cost within 0.1 % + 1 mm (the cost sums 4 corners x 2000 samples of
+# violations; the bus resolution moves each by micrometres).
+c_sim=$(kv "$T/dlc.sim" cost); c_can=$(kv "$T/dlc.plant" cost)
+tol=$(awk -v c="$c_sim" 'BEGIN { print (c < 0 ? -c : c) * 0.001 + 1 }')
+check hil_dlc_completes_as_steersim "steersim passed=$(kv "$T/dlc.sim" passed) cost=$c_sim simulated_s=$(kv "$T/dlc.sim" simulated_s); over CAN passed=$(kv "$T/dlc.plant" passed) cost=$c_can simulated_s=$(kv "$T/dlc.plant" simulated_s)" \
+  eval 'same_kv "$T/dlc.sim" "$T/dlc.plant" passed && same_kv "$T/dlc.sim" "$T/dlc.plant" simulated_s && near "$c_sim" "$c_can" "$tol"'
+check hil_dlc_bus_monitor "$(mon_why dlc)" mon_ok dlc
+
+# ---------------------------------------------------------------------------
+# 5. every E2E fault, lockstep (deterministic counts): 8 s of the turn with 4 %
+# of each fault kind on demand and speed frames.
+cap_start faults
+steerd_start faults --trigger rx --config "$T/lockstep_turn.cfg"
+"$PLANT" turn --if "$IF" --mode lockstep --duration 8 --window 4 --ramp 2 --allow-unsteady --fault-speed \
+  --drop-share 0.04 --corrupt-share 0.04 --repeat-share 0.04 --skip-share 0.04 --seed 7 \
+  > "$T/faults.plant" 2> "$T/faults.plant.err"
+prc=$?
+steerd_stop
+cap_stop
+P=$T/faults.plant S=$T/faults.steerd
+ok=1; why="plant rc=$prc steerd rc=$sd_rc"
+for s in demand speed; do
+  inj_drop=$(kv "$P" inj_${s}_dropped); inj_crc=$(kv "$P" inj_${s}_corrupted)
+  inj_rep=$(kv "$P" inj_${s}_repeated); inj_skip=$(kv "$P" inj_${s}_skipped)
+  got_crc=$(kv "$S" ${s}_wrong_crc); got_rep=$(kv "$S" ${s}_repeated)
+  got_seq=$(kv "$S" ${s}_wrong_sequence); got_lost=$(kv "$S" ${s}_lost_frames)
+  # A dropped or corrupted frame consumes a counter value: the next clean
+  # frame shows a gap of one (E2E OK_SOME_LOST).  A repeat is REPEATED; a skip
+  # by 5 (> max_delta 2) is WRONG_SEQUENCE.
+  want_lost=$((inj_drop + inj_crc))
+  why="$why; $s injected drop=$inj_drop crc=$inj_crc repeat=$inj_rep skip=$inj_skip, steerd counted wrong_crc=$got_crc repeated=$got_rep wrong_sequence=$got_seq lost_frames=$got_lost"
+  if ! [ "$inj_drop" -gt 0 ] || ! [ "$inj_crc" -gt 0 ] || ! [ "$inj_rep" -gt 0 ] || ! [ "$inj_skip" -gt 0 ] ||
+     [ "$got_crc" != "$inj_crc" ] || [ "$got_rep" != "$inj_rep" ] || [ "$got_seq" != "$inj_skip" ] ||
+     [ "$got_lost" != "$want_lost" ]; then ok=0; fi
+done
+check hil_faults_lockstep_counted "$why" test $ok = 1 -a "$prc" = 0
+check hil_faults_bus_monitor "$(mon_why faults)" mon_ok faults
+
+# ---------------------------------------------------------------------------
+# 6. real time: steerd on its fixed period, the plant on the wall clock; 300 ms
+# of silence at t = 1 s, then from t = 2.5 s every frame 150 ms late (> timeout).
+cap_start rt
+steerd_start rt --period-us $((PERIOD_MS * 1000))
+"$PLANT" turn --if "$IF" --mode realtime --duration 4 --window 3 --ramp 1 --allow-unsteady \
+  --silence-at 1.0 --silence-ms 300 --delay-at 2.5 --delay-ms 150 > "$T/rt.plant" 2> "$T/rt.plant.err"
+prc=$?
+sleep 0.3
+steerd_stop
+cap_stop
+M=$T/rt.mon
+entries=$(kv "$M" busmon_safe_entries); exits=$(kv "$M" busmon_safe_exits); cyc=$(kv "$M" busmon_cycles_to_safe_max)
+stale=$(kv "$T/rt.steerd" demand_stale_events)
+check hil_silence_safe_state "busmon safe_entries=$entries cycles_to_safe_max=$cyc (allowed <= $MAX_SAFE_CYCLES) plant rc=$prc $(tail -n 1 "$T/rt.plant.err")" \
+  eval '[ "${entries:-0}" -ge 2 ] && [ "${cyc:-99}" -le $MAX_SAFE_CYCLES ] && [ "${cyc:-0}" -ge $((TIMEOUT_MS / PERIOD_MS)) ]'
+check hil_silence_recovery "busmon safe_exits=$exits of $entries entries, final node state (plant) $(kv "$T/rt.plant" plant_final_state)" \
+  eval '[ "${exits:-0}" -ge 2 ] && [ "$exits" = "$entries" ] && [ "$(kv "$T/rt.plant" plant_final_state)" = 1 ]'
+check hil_delay_detected "steerd demand_stale_events=$stale (want >= 2: the silence and the delay); plant delayed $(kv "$T/rt.plant" inj_demand_delayed) frames" \
+  eval '[ "${stale:-0}" -ge 2 ] && [ "$(kv "$T/rt.plant" inj_demand_delayed)" -gt 0 ] && [ "$(kv "$T/rt.plant" inj_demand_silent)" -gt 0 ]'
+check hil_realtime_bus_monitor "$(mon_why rt)" mon_ok rt
+
+# ---------------------------------------------------------------------------
+# 7. cansend: frames made by hand are accepted or rejected as the protocol says.
+cap_start cs
+steerd_start cs --trigger rx --config "$T/lockstep_turn.cfg"
+send() { cansend "$IF" "$1"; sleep 0.2; }
+send "$("$MK" speed 2.7778 0)"
+send "$("$MK" demand 0.5 0)"            # accepted (first frame: E2E initial)
+send "$("$MK" speed 2.7778 1)"
+send "$("$MK" demand 0.5 1 bad-crc)"    # wrong CRC: rejected
+send "100#00"                           # wrong length: rejected
+send "$("$MK" demand 0.5 1)"            # next counter: accepted
+send "$("$MK" demand 0.5 1)"            # same counter again: repeated, rejected
+steerd_stop
+cap_stop
+S=$T/cs.steerd
+got="demand ok=$(kv "$S" demand_ok) wrong_crc=$(kv "$S" demand_wrong_crc) wrong_length=$(kv "$S" demand_wrong_length) repeated=$(kv "$S" demand_repeated); speed ok=$(kv "$S" speed_ok)"
+check hil_cansend_accepted_rejected "$got (want ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2)" \
+  test "$got" = "demand ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2"
 
 [ $nfail -eq 0 ]
