@@ -40,3 +40,11 @@ TESTS_M32 += $(BUILD)/tests/can/fuzz_replay
 TEST_SCRIPTS += tests/can/fuzz.sh
 $(BUILD)/tests/can/fuzz_replay: $(call obj,tests/can/fuzz_replay.c tests/can/fuzz_can.c) $(LIBCORE)
 	$(LINK)
+
+# steerd end to end without kernel CAN (--can mem).
+TEST_SCRIPTS += tests/can/test_steerd.sh
+
+# Benchmarks: one node cycle on the in-memory HAL; steerd's RSS and lockstep rate.
+BENCHES += $(BUILD)/bench/bench_can_node tests/can/bench_steerd.sh
+$(BUILD)/bench/bench_can_node: $(call obj,tests/can/bench_node.c hal/mem/ms_hal_mem.c) $(LIBCORE)
+	$(LINK)

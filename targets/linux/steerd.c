@@ -589,8 +589,16 @@ int main(int argc, char **argv)
         return 2;
     ms_cfg_result cres;
     if (ms_config_validate(&cfg, &cres) != MS_CFG_OK) {
-        fprintf(stderr, "steerd: configuration: %s: %s\n", cres.field ? cres.field : "?",
+        fprintf(stderr, "steerd: configuration: %s: %s", cres.field ? cres.field : "?",
                 ms_config_error_name(cres.code));
+        if (cres.code == MS_CFG_E_BEYOND_MECH && cres.axle < cfg.n_axles) {
+            const ms_axle_cfg *ax = &cfg.axle[cres.axle];
+            double q = 180.0 / 3.14159265358979323846 / 536870912.0;
+            fprintf(stderr, " (inner %.3f deg, outer %.3f deg; allowed within +-%.3f / +-%.3f deg)",
+                    ax->max_inner_rad * q, ax->max_outer_rad * q, ax->wheel[MS_LEFT].mech_limit_rad * q,
+                    ax->wheel[MS_RIGHT].mech_limit_rad * q);
+        }
+        fputc('\n', stderr);
         return 2;
     }
     ms_node_init_result nr = ms_node_init(&d.node, &cfg, &par, &ncfg);
