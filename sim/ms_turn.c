@@ -75,6 +75,56 @@ static ms_q16_t q16(double x)
     return (ms_q16_t)lround(q);
 }
 
+/* Figures of the current state if it were the steady state: for constant
+ * body velocities and yaw rate every body point runs on a circle about the
+ * centre (-v/r, u/r) (body frame), which is what the integrated path traces
+ * (the model's position update is the exact chord of that circle). */
+typedef struct {
+    double r_curb_mm, r_cog_mm, max_slip_deg, ay_g, ayb_g, roll_deg, yaw_dps, min_fz, speed;
+    int wheel;
+} inst_fig;
+
+static void instant_figures(const ms_vehicle_out *o, unsigned nw, int outer, inst_fig *f)
+{
+    double u = (double)o->u_mps, v = (double)o->v_mps, r = (double)o->yaw_rate_radps;
+    double c = cos((double)o->yaw_rad), sn = sin((double)o->yaw_rad);
+    double bx = -v / r, by = u / r;   /* caller ensures |r| > 0 */
+    double cx = (double)o->x_m + bx * c - by * sn, cy = (double)o->y_m + bx * sn + by * c;
+    f->r_curb_mm = hypot((double)o->curb_x_m[outer] - cx, (double)o->curb_y_m[outer] - cy) * 1000.0;
+    f->r_cog_mm = hypot(u, v) / fabs(r) * 1000.0;
+    f->max_slip_deg = 0;
+    f->wheel = 0;
+    f->min_fz = INFINITY;
+    for (unsigned i = 0; i < nw; i++) {
+        double a = fabs((double)o->slip_rad[i]) * R2D;
+        if (a > f->max_slip_deg) {
+            f->max_slip_deg = a;
+            f->wheel = (int)i;
+        }
+        if ((double)o->fz_n[i] < f->min_fz)
+            f->min_fz = (double)o->fz_n[i];
+    }
+    f->ay_g = (double)o->lat_acc_cog_mps2 / G0;
+    f->ayb_g = (double)o->lat_acc_body_mps2 / G0;
+    f->roll_deg = (double)o->roll_rad * R2D;
+    f->yaw_dps = r * R2D;
+    f->speed = (double)o->speed_mps;
+}
+
+/* Early stop: the state counts as settled when, over each of two consecutive
+ * checks half a second apart, no figure moved by more than a twentieth of
+ * the tolerance the early stop promises (0.1 mm, 0.001 deg); the slowest mode
+ * left (speed loop, time constant under 2 s) then cannot move any figure by
+ * the tolerance before the end of the run. */
+#define ES_CHECK_US 500000u
+static int settled(const inst_fig *a, const inst_fig *b)
+{
+    return fabs(a->r_curb_mm - b->r_curb_mm) < 0.005 && fabs(a->r_cog_mm - b->r_cog_mm) < 0.005 &&
+           fabs(a->max_slip_deg - b->max_slip_deg) < 5e-5 && fabs(a->roll_deg - b->roll_deg) < 5e-5 &&
+           fabs(a->yaw_dps - b->yaw_dps) < 5e-5 && fabs(a->ay_g - b->ay_g) < 5e-6 &&
+           fabs(a->ayb_g - b->ayb_g) < 5e-6 && a->wheel == b->wheel;
+}
+
 /* Window statistics of one run. */
 typedef struct {
     ms_circle_fit curb, cog, half[2];
@@ -154,6 +204,13 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
     int tri_n = 0;
     bool in_window = false;
 
+    inst_fig es_prev;
+    memset(&es_prev, 0, sizeof es_prev);
+    int es_ok = 0, es_have = 0;
+    uint64_t es_next_us = (uint64_t)llround(o->ramp_s * 1e6) + 1000000u;
+    bool stopped_early = false;
+    uint64_t stop_us = 0;
+
     for (uint64_t k = 0; k < n_steps; k++) {
         uint64_t t_us = k * dt_us;
         if (t_us >= next_steer_us) {
@@ -190,6 +247,21 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
             ms_trace_record(trace, &out, demand * 100.0);
 
         uint64_t te_us = (k + 1) * dt_us;   /* time at the end of this step */
+        if (o->early_stop && te_us >= es_next_us && fabs((double)out.yaw_rate_radps) > 1e-6) {
+            es_next_us += ES_CHECK_US;
+            inst_fig f;
+            instant_figures(&out, nw, out.yaw_rate_radps >= 0 ? MS_RIGHT : MS_LEFT, &f);
+            int ok = es_have && settled(&f, &es_prev) && out.lifted == 0 &&
+                     fabs(f.speed - o->speed_mps) < 0.5 * o->steady_speed_tol * o->speed_mps;
+            es_ok = ok ? es_ok + 1 : 0;
+            es_prev = f;
+            es_have = 1;
+            if (es_ok >= 2) {
+                stopped_early = true;
+                stop_us = te_us;
+                break;
+            }
+        }
         if (te_us < win_us)
             continue;
         if (!in_window) {
@@ -238,6 +310,30 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
             w.max_dev = dev;
         w.lifted |= out.lifted;
         w.n += 1.0;
+    }
+    if (stopped_early) {
+        /* the settled state is the steady circle: report its figures */
+        inst_fig f;
+        int outer_w = out.yaw_rate_radps >= 0 ? MS_RIGHT : MS_LEFT;
+        instant_figures(&out, nw, outer_w, &f);
+        res->simulated_s = (double)stop_us * 1e-6;
+        res->left_turn = out.yaw_rate_radps >= 0;
+        res->radius_mm = res->radius_lsq_mm = res->radius_half1_mm = res->radius_half2_mm = f.r_curb_mm;
+        res->radius_cog_mm = f.r_cog_mm;
+        res->max_slip_deg = f.max_slip_deg;
+        res->max_slip_wheel = f.wheel;
+        res->lat_acc_cog_g = f.ay_g;
+        res->lat_acc_body_g = f.ayb_g;
+        res->roll_deg = f.roll_deg;
+        res->yaw_rate_dps = f.yaw_dps;
+        res->min_fz_n = f.min_fz;
+        res->mean_speed_mps = f.speed;
+        res->max_speed_dev_mps = fabs(f.speed - o->speed_mps);
+        res->steady = true;
+        res->not_steady = 0;
+        res->stopped_early = true;
+        res->status = MS_TURN_OK;
+        return MS_TURN_OK;
     }
     res->simulated_s = (double)end_us * 1e-6;
 

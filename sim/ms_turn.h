@@ -35,7 +35,8 @@ typedef struct {
     double ramp_s;               /* STEP from 0 to 1 over [0, ramp_s]; default 10 */
     double dt_s;                 /* model step; default MS_TURN_DEFAULT_DT_S */
     uint32_t steer_period_us;    /* provider period; default 10000 */
-    bool early_stop;             /* stop once steady (see ms_turn.c); default false */
+    bool early_stop;             /* stop once settled and report the settled circle's figures
+                                    (within 0.1 mm / 0.001 deg of the full run; tested); default false */
     double steady_radius_tol_mm; /* half-window radius difference allowed; default 0.5 */
     double steady_speed_tol;     /* relative speed deviation allowed; default 0.01 */
 } ms_turn_opts;
@@ -77,6 +78,7 @@ typedef struct {
     bool steady;
     unsigned not_steady;         /* MS_TURN_NS_* */
     double simulated_s;          /* < duration_s when stopped early */
+    bool stopped_early;          /* figures are those of the settled state (early_stop) */
     uint8_t n_axles;
     bool left_turn;              /* sense of the turn (from the measured yaw rate) */
 } ms_turn_result;

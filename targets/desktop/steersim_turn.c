@@ -39,6 +39,8 @@ static void turn_usage(FILE *f)
             "  --csv-interval S      CSV (and SVG) sample interval, s (default 0.05)\n"
             "  --svg FILE            plot: wheel paths, fitted circles, time plots (SVG)\n"
             "  --allow-unsteady      print the figures even when the window is not steady\n"
+            "  --early-stop          stop once settled; figures within 0.1 mm / 0.001 deg\n"
+            "                        of the full run (the settled circle's own figures)\n"
             "  --help                this text\n"
             "output: key=value lines (radius_mm, radius_lsq_mm, radius_cog_mm, max_slip_deg,\n"
             "max_slip_wheel, lat_acc_cog_g, lat_acc_body_g, roll_deg, yaw_rate_dps, min_fz_n,\n"
@@ -85,6 +87,10 @@ int steersim_turn_main(int argc, char **argv)
         }
         if (!strcmp(a, "--allow-unsteady")) {
             allow_unsteady = 1;
+            continue;
+        }
+        if (!strcmp(a, "--early-stop")) {
+            o.early_stop = true;
             continue;
         }
         if (i + 1 >= argc) {
@@ -252,6 +258,7 @@ int steersim_turn_main(int argc, char **argv)
     printf("speed_kmh=%.3f\n", o.speed_mps * 3.6);
     printf("dt_s=%g\n", o.dt_s);
     printf("steady=%d\n", r.steady ? 1 : 0);
+    printf("simulated_s=%.3f\n", r.simulated_s);
     if (!r.steady) {
         printf("not_steady=%s%s%s%s%s\n", (r.not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
                (r.not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",

@@ -12,3 +12,8 @@ MODEL_TEST_BINS += $(BUILD)/tests/test_files
 TESTS += $(BUILD)/tests/test_files
 $(BUILD)/tests/test_files: $(call obj,tests/model/test_files.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
+
+# make bench: sim_realtime_factor=, sim_step_instructions= (callgrind), bicycle and early-stop figures.
+BENCHES += $(BUILD)/tests/bench_model
+$(BUILD)/tests/bench_model: $(call obj,tests/model/bench_model.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)

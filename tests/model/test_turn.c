@@ -240,6 +240,54 @@ static void test_radius_sensitivity(void)
     MS_CHECK_MSG(d > 0.1 && d < 20.0, "radius change %.3f mm for 0.1 deg more lock", d);
 }
 
+/* Early stop changes no reported figure by more than 0.1 mm or 0.001 deg, on
+ * the original configuration and on random configurations inside the GA's
+ * gene limits (METHOD.md Table 4.2), and really stops early. */
+static void test_early_stop_equivalence(void)
+{
+    /* Table 4.2: L1..L4, R1..R4 limits (deg, thesis signs) */
+    static const double lo[8] = { -30, -15, 5, 20, -28, -13, 3, 18 };
+    static const double hi[8] = { -20, -5, 15, 30, -18, -3, 13, 28 };
+    for (int k = 0; k < 6; k++) {
+        int32_t a[8];
+        if (k == 0) {
+            memcpy(a, original_mdeg, sizeof a);
+        } else {
+            for (int ax = 0; ax < 4; ax++) {
+                double in = lo[ax] + urand() * (hi[ax] - lo[ax]);
+                double out;
+                do   /* outer smaller in magnitude than inner (METHOD.md 4) */
+                    out = lo[4 + ax] + urand() * (hi[4 + ax] - lo[4 + ax]);
+                while (fabs(out) >= fabs(in));
+                a[ax] = (int32_t)lround(in * 10) * 100;
+                a[4 + ax] = (int32_t)lround(out * 10) * 100;
+            }
+        }
+        for (int kind = 0; kind < 2; kind++) {
+            ms_turn_opts o;
+            ms_turn_opts_default(&o);
+            o.model = (ms_model_kind)kind;
+            ms_turn_result f, e;
+            MS_CHECK(ms_turn_run_local(&ms_vehicle_ref8x8, &o, a, NULL, &f) == MS_TURN_OK);
+            o.early_stop = true;
+            MS_CHECK(ms_turn_run_local(&ms_vehicle_ref8x8, &o, a, NULL, &e) == MS_TURN_OK);
+            MS_CHECK(f.steady && e.steady);
+            MS_CHECK_MSG(e.stopped_early && e.simulated_s < 0.8 * f.simulated_s, "case %d: stopped at %.2f s", k,
+                         e.simulated_s);
+            MS_CHECK_NEAR(e.radius_mm, f.radius_mm, 0.1);
+            MS_CHECK_NEAR(e.radius_lsq_mm, f.radius_lsq_mm, 0.1);
+            MS_CHECK_NEAR(e.radius_cog_mm, f.radius_cog_mm, 0.1);
+            MS_CHECK_NEAR(e.max_slip_deg, f.max_slip_deg, 0.001);
+            MS_CHECK_EQ_INT(e.max_slip_wheel, f.max_slip_wheel);
+            MS_CHECK_NEAR(e.roll_deg, f.roll_deg, 0.001);
+            MS_CHECK_NEAR(e.yaw_rate_dps, f.yaw_rate_dps, 0.001);
+            MS_CHECK_NEAR(e.lat_acc_cog_g, f.lat_acc_cog_g, 1e-4);
+            MS_CHECK_NEAR(e.lat_acc_body_g, f.lat_acc_body_g, 1e-4);
+            MS_CHECK_NEAR(e.min_fz_n, f.min_fz_n, 1.0);
+        }
+    }
+}
+
 int main(void)
 {
     MS_RUN(test_three_point_exact_circle);
@@ -250,5 +298,6 @@ int main(void)
     MS_RUN(test_unsteady_window_reported);
     MS_RUN(test_provider_and_period);
     MS_RUN(test_radius_sensitivity);
+    MS_RUN(test_early_stop_equivalence);
     return ms_test_finish();
 }
