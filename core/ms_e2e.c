@@ -7,8 +7,12 @@
 static uint8_t crc8_update(uint8_t crc, uint8_t byte)
 {
     crc = (uint8_t)(crc ^ byte);
-    for (unsigned i = 0; i < 8u; i++)
-        crc = (crc & 0x80u) ? (uint8_t)((uint8_t)(crc << 1) ^ 0x1Du) : (uint8_t)(crc << 1);
+    for (unsigned i = 0; i < 8u; i++) {
+        bool top = (crc & 0x80u) != 0u;
+        crc = (uint8_t)(crc << 1);
+        if (top)
+            crc = (uint8_t)(crc ^ 0x1Du);
+    }
     return crc;
 }
 

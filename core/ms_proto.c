@@ -171,7 +171,7 @@ static uint64_t get_bits(const uint8_t *data, uint8_t start, uint8_t len)
     uint64_t raw = 0;
     for (uint8_t b = 0; b < len; b++) {
         unsigned pos = (unsigned)start + b;
-        raw |= (uint64_t)((data[pos / 8u] >> (pos % 8u)) & 1u) << b;
+        raw |= (uint64_t)(((unsigned)data[pos / 8u] >> (pos % 8u)) & 1u) << b;
     }
     return raw;
 }

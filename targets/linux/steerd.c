@@ -188,8 +188,8 @@ static int load_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par
             val++;
         for (char *e = val + strlen(val); e > val && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\n' || e[-1] == '\r'); e--)
             e[-1] = '\0';
-        char field[96];
-        snprintf(field, sizeof field, "%s:%d: %s", path, lineno, key);
+        char field[1400];  /* path + key: long enough that nothing is cut */
+        snprintf(field, sizeof field, "%.256s:%d: %.1000s", path, lineno, key);
         uint64_t v;
         if (!strcmp(key, "max_angles_mdeg")) {
             int32_t mdeg[2 * MS_MAX_AXLES];

@@ -188,7 +188,7 @@ static double dbc_decode(const dbc_sig *s, const uint8_t *data)
     uint64_t raw = 0;
     for (unsigned b = 0; b < s->len; b++) {
         unsigned pos = s->start + b;
-        raw |= (uint64_t)((data[pos / 8] >> (pos % 8)) & 1u) << b;
+        raw |= (uint64_t)(((unsigned)data[pos / 8] >> (pos % 8)) & 1u) << b;
     }
     double v = (double)raw;
     if (s->sign == '-' && (raw >> (s->len - 1)) & 1u)

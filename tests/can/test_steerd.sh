@@ -3,7 +3,7 @@
 # bus mode (--can mem), the log, the summary and a clean stop on SIGTERM.
 # Real SocketCAN runs are in the HIL tests (tests/hil/).
 set -u
-SD=build/steerd
+SD=${SD:-build/steerd}
 tmp=$(mktemp -d) || exit 2
 trap 'rm -rf "$tmp"' EXIT
 pass() { echo "PASS steerd_$1"; }
@@ -87,4 +87,15 @@ printf 'max_angles_mdeg = -27000,-13700,13700,27000\n' > "$tmp/bad3.cfg"
 usage_case config_count "4 values given, 8 expected" --can mem --config "$tmp/bad3.cfg"
 printf 'max_angles_mdeg = -85000,-13700,13700,27000, -23000,-8390,8390,23000\n' > "$tmp/bad4.cfg"
 usage_case config_mech "axle\[0\].max_inner_rad: .*85.000 deg" --can mem --config "$tmp/bad4.cfg"
+
+# The same loop under ASan + UBSan, when `make test` has built that variant.
+A=build/asan/steerd
+if [ -x "$A" ] && [ "$SD" != "$A" ]; then
+  ASAN_OPTIONS=detect_leaks=1 "$A" --can mem --trigger rx --cycles 300 --no-rt > "$tmp/a1" 2>&1; r1=$?
+  ASAN_OPTIONS=detect_leaks=1 "$A" --can mem --cycles 20 --period-us 1000 --no-rt --log "$tmp/a.log" > "$tmp/a2" 2>&1; r2=$?
+  if [ $r1 -eq 0 ] && [ $r2 -eq 0 ] && [ "$(kv steps "$tmp/a1")" = 300 ]; then pass asan_run
+  else fail asan_run "rc=$r1/$r2: $(grep -m3 -E 'ERROR|runtime error' "$tmp/a1" "$tmp/a2")"; fi
+else
+  echo "SKIPPED steerd_asan_run: $A not built (make test builds it)"
+fi
 exit 0
