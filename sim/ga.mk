@@ -13,3 +13,4 @@ $(BUILD)/tests/test_ga_problems: $(call obj,tests/ga/test_ga_problems.c) $(LIBSI
 	$(LINK)
 
 TEST_SCRIPTS += tests/ga/test_steeropt.sh
+BENCHES += tests/ga/bench_ga.sh
