@@ -51,6 +51,22 @@ ms_steer_init_result ms_steer_params_validate(const ms_steer_params *par, const 
     return MS_STEER_OK;
 }
 
+const char *ms_steer_status_bit_name(uint32_t bit)
+{
+    switch (bit) {
+    case MS_ST_SAFE: return "safe";
+    case MS_ST_DEMAND_TIMEOUT: return "demand_timeout";
+    case MS_ST_DEMAND_RANGE: return "demand_range";
+    case MS_ST_SPEED_MISSING: return "speed_missing";
+    case MS_ST_SPEED_RANGE: return "speed_range";
+    case MS_ST_SATURATED: return "saturated";
+    case MS_ST_RATE_LIMITED: return "rate_limited";
+    case MS_ST_REAR_FADED: return "rear_faded";
+    case MS_ST_BAD_INPUT: return "bad_input";
+    default: return "unknown";
+    }
+}
+
 static int32_t abs32(int32_t v) { return v < 0 ? -v : v; }  /* callers: |v| < 2^31 */
 
 ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const ms_steer_params *par)

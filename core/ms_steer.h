@@ -117,6 +117,10 @@ void ms_steer_reset(ms_steer *s);
  * s == NULL or out == NULL: returns MS_ST_BAD_INPUT | MS_ST_SAFE, touches nothing. */
 uint32_t ms_steer_step(ms_steer *s, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out);
 
+/* Static lower-case name of one MS_ST_* bit ("safe", "demand_timeout", ...);
+ * "unknown" for anything that is not exactly one defined bit. */
+const char *ms_steer_status_bit_name(uint32_t bit);
+
 /* Defaults for the reference 8x8: 10 ms step, 50 ms timeouts, speed_max
  * 120 km/h, rear axles fade out from 20 to 40 km/h (3 km/h hysteresis). */
 extern const ms_steer_params ms_steer_params_default;

@@ -743,6 +743,23 @@ static void test_unsteered_axle(void)
     MS_CHECK_EQ_INT(o.angle_rad[0][MS_LEFT], 0);
 }
 
+static void test_status_names(void)
+{
+    /* Every defined bit has its own name; anything else is "unknown". */
+    int named = 0;
+    for (int i = 0; i < 32; i++) {
+        const char *n = ms_steer_status_bit_name(1u << i);
+        if (strcmp(n, "unknown") == 0)
+            continue;
+        named++;
+        for (int j = 0; j < i; j++)
+            MS_CHECK(strcmp(n, ms_steer_status_bit_name(1u << j)) != 0);
+    }
+    MS_CHECK_EQ_INT(named, 9);
+    MS_CHECK(strcmp(ms_steer_status_bit_name(MS_ST_SAFE | MS_ST_DEMAND_TIMEOUT), "unknown") == 0);
+    MS_CHECK(strcmp(ms_steer_status_bit_name(MS_ST_SPEED_MISSING), "speed_missing") == 0);
+}
+
 int main(void)
 {
     MS_RUN(test_init_and_params);
@@ -755,5 +772,6 @@ int main(void)
     MS_RUN(test_aws_no_jump_default_limits);
     MS_RUN(test_timeout_and_safe_state);
     MS_RUN(test_unsteered_axle);
+    MS_RUN(test_status_names);
     return ms_test_finish();
 }
