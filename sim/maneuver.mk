@@ -20,3 +20,4 @@ $(BUILD)/tests/test_dlc: $(call obj,tests/maneuver/test_dlc.c) $(LIBSIM) $(LIBCO
 TESTS += $(BUILD)/tests/test_plots
 $(BUILD)/tests/test_plots: $(call obj,tests/maneuver/test_plots.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
+TEST_SCRIPTS += tests/maneuver/test_steersim_dlc.sh

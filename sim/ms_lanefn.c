@@ -105,7 +105,15 @@ bool ms_lane_params_in_gene_range(const ms_lane_params *p, ms_lane_check *why)
     return true;
 }
 
-/* Provisional until tuned on the built-in vehicle (see docs/maneuvers.md). */
+/* Hand-picked on the built-in reference 8x8 at 80 km/h on the body-width lane
+ * basis (docs/maneuvers.md: an evolution-strategy search by hand, then kept to
+ * three decimals because the open loop is sensitive to 0.01 steps).  b1 is not
+ * the thesis's 3.25 s: our course starts 42 m ahead of the CoG, and the
+ * vehicle is ours. */
 const ms_lane_params ms_lane_params_example = {
-    3.6, 3.25, 4.1, 3.8, 3.6, 5.3, 4.1, 6.0
+    2.953, 2.661, 3.583, 3.226, 2.716, 4.890, 4.004, 5.320
+};
+
+const ms_lane_params ms_lane_params_example_single = {
+    2.933, 2.670, 3.662, 3.254, 0.0, 0.0, 0.0, 0.0
 };

@@ -70,7 +70,11 @@ double ms_lanefn_single_deg(const ms_lane_params *p, double t_s);
 /* Whole eq. 5.1 (the double lane change), degrees. */
 double ms_lanefn_double_deg(const ms_lane_params *p, double t_s);
 
-/* A hand-picked parameter set with which the built-in vehicle completes the course (docs/maneuvers.md). */
+/* Hand-picked parameters with which the built-in vehicle nearly passes the double lane change
+ * (body-width lane basis; figures in docs/maneuvers.md). */
 extern const ms_lane_params ms_lane_params_example;
+
+/* The same for the single lane change (first bracket only; the second is zero). */
+extern const ms_lane_params ms_lane_params_example_single;
 
 #endif

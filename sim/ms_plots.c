@@ -202,8 +202,10 @@ int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *r
     snprintf(ttl, sizeof ttl, "%s course: cost = %.0f mm (every %.0f ms, 4 corners) - %s",
              co->n_sec == 3 ? "Single lane change" : "NATO double lane change", res->cost_mm,
              MS_DLC_COST_DT_S * 1e3, res->passed ? "PASSED" : "FAILED");
-    ms_svg_panel(&s, 80, 50, 1060, top_h, x0, x1, y0, y1, ttl, "ground x (m), course starts at x = course start",
-                 "y (m, lateral scale exaggerated)");
+    char xl[160];
+    snprintf(xl, sizeof xl, "ground x (m); CoG starts at x = 0, course at x = %.1f m; B = %.2f m, L = %.2f m, "
+             "W1 = %.2f m, W2 = %.2f m", co->start_x_m, co->track_m, co->span_m, co->w1_m, co->w2_m);
+    ms_svg_panel(&s, 80, 50, 1060, top_h, x0, x1, y0, y1, ttl, xl, "y (m, lateral scale exaggerated)");
     for (int i = 0; i < co->n_sec; i++)
         ms_svg_band(&s, co->sec[i].x0_m, co->sec[i].x1_m, co->sec[i].y_lo_m, co->sec[i].y_hi_m, "#2ca02c", 0.13,
                     i == 0 ? "allowed band" : NULL);
@@ -258,7 +260,7 @@ int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *r
                  "max steer %.0f %%, max a_y %.2f g, max roll %.1f deg, min Fz %.0f N%s, max slip %.1f deg",
                  res->max_steer_pct, res->max_lat_acc_g, res->max_roll_deg, res->min_fz_n,
                  res->lift_off ? " (lift-off)" : "", res->max_slip_deg);
-        ms_svg_text_px(&s, 1140, 50 + top_h - 8, "end", 12, ttl);
+        ms_svg_text_px(&s, 80 + 530, 50 + top_h + 56, "middle", 12, ttl);
         time_panels(&s, &c, tr, 50 + top_h + 90);
     }
     return finish(&s, &c, path, err, errlen);

@@ -25,7 +25,7 @@ static void usage(FILE *f, const char *cmd)
             "options:\n"
             "  --params %s\n"
             "                     eq. 5.1 parameters, deg and s (default: the built-in example\n"
-            "                     %s)\n"
+            "                     %s, hand-picked in docs/maneuvers.md)\n"
             "  --angles L1,L2,L3,L4,R1,R2,R3,R4\n"
             "                     maximum wheel angles, deg, thesis signs, left turn (default: the\n"
             "                     lane-change study's -29,-16,13.7,27,-26.5,-13.6,8.39,23)\n"
@@ -49,7 +49,7 @@ static void usage(FILE *f, const char *cmd)
             "1 run failed, 2 usage error.\n",
             cmd, single ? "Single lane change (METHOD.md 5, first half of eq. 5.1)" : "NATO double lane change (METHOD.md 5)",
             single ? " (first bracket)" : "", single ? "a1,b1,c1,d1" : "a1,b1,c1,d1,a2,b2,c2,d2",
-            single ? "3.5,3.25,3.9,4.0" : "in docs/maneuvers.md");
+            single ? "2.933,2.67,3.662,3.254" : "2.953,2.661,3.583,3.226,2.716,4.89,4.004,5.32");
 }
 
 /* Parse a comma-separated list of exactly n numbers; 0 or -1. */
@@ -100,10 +100,8 @@ int steersim_dlc_main(int argc, char **argv, int single)
     ms_dlc_opts_default(&o);
     o.single = single != 0;
     ms_lane_params lp = ms_lane_params_example;
-    if (single) {   /* the single lane change's own example: the first bracket, retuned */
-        const ms_lane_params slc = { 3.5, 3.25, 3.9, 4.0, 0, 0, 0, 0 };
-        lp = slc;
-    }
+    if (single)
+        lp = ms_lane_params_example_single;
     int32_t angles_mdeg[2 * MS_MAX_AXLES];
     bool have_angles = false;
     int n_angles = 0;

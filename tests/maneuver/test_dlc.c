@@ -168,6 +168,39 @@ static void test_stop_after_course_same_cost(void)
     MS_CHECK(early.cost_mm > 0.0);
 }
 
+/* The hand-picked example (docs/maneuvers.md) nearly passes on the body-width basis:
+ * its cost is a small fraction of the straight run's, in each maneuver. */
+static void test_example_nearly_passes(void)
+{
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.lane_basis = MS_DLC_BASIS_BODY;
+    ms_dlc_result ex, st;
+    for (int single = 0; single <= 1; single++) {
+        o.single = single;
+        const ms_lane_params *p = single ? &ms_lane_params_example_single : &ms_lane_params_example;
+        MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, p, NULL, NULL, &ex), MS_DLC_OK);
+        MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, &straight, NULL, NULL, &st), MS_DLC_OK);
+        MS_CHECK_MSG(ex.cost_mm < 0.02 * st.cost_mm, "%s: example cost %.0f, straight %.0f", single ? "slc" : "dlc",
+                     ex.cost_mm, st.cost_mm);
+        MS_CHECK(ex.cost.max_violation_mm < 300.0);
+        MS_CHECK(!ex.lift_off);
+    }
+}
+
+/* The bicycle model runs the same maneuver (same course, same steering path). */
+static void test_bicycle_model_runs(void)
+{
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.model = MS_MODEL_BICYCLE;
+    ms_dlc_result r;
+    MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, &ms_lane_params_example, NULL, NULL, &r), MS_DLC_OK);
+    MS_CHECK(r.cost_mm > 0.0 && isfinite(r.cost_mm));
+    MS_CHECK_NEAR(r.max_rear_steer_deg, 0.0, 0);
+    MS_CHECK(r.max_lat_acc_g > 0.1);
+}
+
 typedef struct {
     ms_lane_params p;
     ms_dlc_result r;
@@ -216,5 +249,7 @@ int main(void)
     MS_RUN(test_errors);
     MS_RUN(test_stop_after_course_same_cost);
     MS_RUN(test_threads_deterministic);
+    MS_RUN(test_example_nearly_passes);
+    MS_RUN(test_bicycle_model_runs);
     return ms_test_finish();
 }
