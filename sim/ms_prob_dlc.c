@@ -9,15 +9,15 @@ enum { G_A1, G_C1, G_D1, G_A2, G_B2, G_C2, G_D2 };
 const char *ms_dlc_gene_name(unsigned k) { return k < MS_DLC_GENES ? gene_names[k] : "?"; }
 
 bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
-                      const int32_t *angles_mdeg)
+                      const int32_t *angles_mdeg, double b1)
 {
     memset(d, 0, sizeof *d);
-    if (!vp || vp->n_axles != 4)
+    if (!vp || vp->n_axles != 4 || !(b1 >= 0.5 && b1 <= 10.0))
         return false;
+    d->b1 = b1;
     d->vp = vp;
     d->opts = *o;
     memcpy(d->angles_mdeg, angles_mdeg ? angles_mdeg : ms_dlc_default_angles_mdeg, sizeof d->angles_mdeg);
-    const double b1 = MS_LANE_B1_FIXED_S;
     d->lo[G_A1] = MS_LANE_A_MIN;
     d->hi[G_A1] = MS_LANE_A_MAX;
     d->lo[G_C1] = MS_LANE_A_MIN;
@@ -37,10 +37,10 @@ bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_
     return true;
 }
 
-void ms_prob_dlc_params(const double *g, ms_lane_params *lp)
+void ms_prob_dlc_params(const ms_prob_dlc *d, const double *g, ms_lane_params *lp)
 {
     lp->a1 = g[G_A1];
-    lp->b1 = MS_LANE_B1_FIXED_S;
+    lp->b1 = d->b1;
     lp->c1 = g[G_C1];
     lp->d1 = g[G_D1];
     lp->a2 = g[G_A2];
@@ -56,12 +56,11 @@ static void draw_gene(const ms_prob_dlc *d, ms_rng *rng, double *g, uint32_t k, 
     switch (k) {
     case G_A1: case G_A2: base = 0.0; lo = MS_LANE_A_MIN; hi = MS_LANE_A_MAX; break;
     case G_C1: base = g[G_A1]; lo = 0.0; hi = MS_LANE_C_EXTRA_MAX; break;
-    case G_D1: base = MS_LANE_B1_FIXED_S; lo = MS_LANE_D1_GAP_MIN; hi = MS_LANE_D1_GAP_MAX; break;
+    case G_D1: base = d->b1; lo = MS_LANE_D1_GAP_MIN; hi = MS_LANE_D1_GAP_MAX; break;
     case G_B2: base = g[G_D1]; lo = MS_LANE_B2_GAP_MIN; hi = MS_LANE_B2_GAP_MAX; break;
     case G_C2: base = g[G_A2]; lo = 0.0; hi = MS_LANE_C_EXTRA_MAX; break;
     default: base = g[G_B2]; lo = MS_LANE_D2_GAP_MIN; hi = MS_LANE_D2_GAP_MAX; break;
     }
-    (void)d;
     /* U(lo, hi) rounded to 0.01 = a uniform grid point of the shifted range */
     g[k] = ms_ga_uniform_grid(p, k, rng, base + lo, base + hi);
 }
@@ -87,7 +86,7 @@ ms_dlc_status ms_prob_dlc_simulate(const ms_prob_dlc *d, const double *genes, ms
                                    ms_dlc_result *res)
 {
     ms_lane_params lp;
-    ms_prob_dlc_params(genes, &lp);
+    ms_prob_dlc_params(d, genes, &lp);
     return ms_dlc_run_local(d->vp, &d->opts, &lp, d->angles_mdeg, trace, res);
 }
 

@@ -849,7 +849,7 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     printf("min_fz_n=%.1f\nmin_fz_wheel=%c%d\nlift_off=%d\nmax_slip_deg=%.3f\n", r.min_fz_n,
            (r.min_fz_wheel % 2) ? 'R' : 'L', r.min_fz_wheel / 2 + 1, r.lift_off ? 1 : 0, r.max_slip_deg);
     ms_lane_params lp;
-    ms_prob_dlc_params(best, &lp);
+    ms_prob_dlc_params(&da->d, best, &lp);
     double arr[MS_LANE_N_PARAMS];
     ms_lane_params_to_array(&lp, arr);
     printf("best_params=%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", arr[0], arr[1], arr[2], arr[3], arr[4], arr[5],
@@ -891,6 +891,7 @@ static int cmd_dlc(int argc, char **argv)
     c.set.use_best_target = true;
     c.set.best_target = 0.0;
     int32_t mdeg[8];
+    double b1 = MS_LANE_B1_FIXED_S;
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -903,9 +904,18 @@ static int cmd_dlc(int argc, char **argv)
             printf("usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
                    "Tune eq. 5.1 (7 genes, b1 = 3.25 s) until the vehicle passes the NATO double lane\n"
                    "change at 80 km/h with the given maximum angles (default: the thesis's lane-change\n"
-                   "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n%s",
+                   "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n"
+                   "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
+                   "  --config original|FILE  maximum angles from METHOD.md 1.1 or a steeropt best.cfg\n"
+                   "  --b1 S               the fixed first-peak time (default 3.25 s, the thesis's); the\n"
+                   "                       construction rules of d1, b2, d2 are relative to it\n%s",
                    common_help);
             return 0;
+        } else if (!strcmp(o, "--b1")) {
+            if (parse_f(o, v, 0.5, 10.0, &b1))
+                return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
         } else if (!strcmp(o, "--angles")) {
             if (parse_angles(o, v, mdeg))
                 return USAGE_ERR;
@@ -942,12 +952,14 @@ static int cmd_dlc(int argc, char **argv)
         const char *s = ms_ckpt_extra(&h, "angles_deg");
         if (!s || parse_angles("checkpoint angles_deg", s, mdeg))
             return 1;
+        if ((s = ms_ckpt_extra(&h, "b1")))
+            b1 = strtod(s, NULL);
     }
     dlc_app da;
     ms_dlc_opts o;
     ms_dlc_opts_default(&o);
     o.stop_after_course = true; /* the cost is complete once every corner has left the course */
-    if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg)) {
+    if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg, b1)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
     }
@@ -961,6 +973,7 @@ static int cmd_dlc(int argc, char **argv)
     add_extra(&a, "angles_deg", "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", mdeg[0] / 1000.0, mdeg[1] / 1000.0,
               mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0, mdeg[5] / 1000.0, mdeg[6] / 1000.0,
               mdeg[7] / 1000.0);
+    add_extra(&a, "b1", "%.17g", b1);
     return run_ga(&a, &c, "build/steeropt-dlc");
 }
 
@@ -1166,6 +1179,248 @@ static int cmd_sphere(int argc, char **argv)
     return run_ga(&a, &c, "build/steeropt-sphere");
 }
 
+
+/* ---- sweep (METHOD.md 6: many optimisations with different biases) ------ */
+
+/* Run one GA to its end without files; best genes to *best, its result to *res. */
+static int run_quiet(const ms_ga_settings *set, const ms_ga_problem *prob, ms_ga_pool *pool, double *best,
+                     ms_ga_eval *res, uint32_t *gens, uint64_t *evals, ms_ga_termination *term)
+{
+    const size_t sz = ms_ga_mem_size(set, prob);
+    void *mem = malloc(sz);
+    ms_ga ga;
+    if (!mem || ms_ga_init(&ga, set, prob, ms_ga_pool_batch, pool, mem, sz) != MS_GA_OK ||
+        ms_ga_start(&ga) != MS_GA_OK) {
+        free(mem);
+        return -1;
+    }
+    ms_ga_termination t = ga.term;
+    while (t == MS_GA_RUNNING && !g_stop)
+        if (ms_ga_step(&ga, &t) != MS_GA_OK) {
+            free(mem);
+            return -1;
+        }
+    memcpy(best, ms_ga_genes(&ga, 0), prob->n_genes * sizeof(double));
+    *res = ga.res[0];
+    *gens = ga.generation;
+    *evals = ga.evaluations;
+    *term = t;
+    free(mem);
+    return g_stop ? -1 : 0;
+}
+
+#define SWEEP_MAX 32
+
+static int cmd_sweep(int argc, char **argv)
+{
+    common_opts c;
+    common_defaults(&c);
+    double b1s[SWEEP_MAX];
+    int nb = 0;
+    unsigned long long dlc_gens = 0;
+    double dlc_b1 = MS_LANE_B1_FIXED_S;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const int r = parse_common(argc, argv, &i, &c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0)
+            continue;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            printf("usage: steeropt sweep [--b1 LIST] [--dlc-gens N] [options]\n"
+                   "Run the turning optimisation once per radius bias b1 (default 0.3,0.4,...,0.8) and show\n"
+                   "the radius/slip trade-off; then test every optimised configuration in the double lane\n"
+                   "change: with --dlc-gens 0 (default) by the hand-picked lane-change function of\n"
+                   "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
+                   "(--dlc-b1 S: its fixed b1, default 3.25 s).\n"
+                   "--resume is not supported here.\n%s",
+                   common_help);
+            return 0;
+        } else if (!strcmp(o, "--b1")) {
+            char buf[512];
+            snprintf(buf, sizeof buf, "%s", v ? v : "");
+            char *save = NULL;
+            nb = 0;
+            for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+                if (nb >= SWEEP_MAX || parse_f("--b1", tok, 0.0, 1.0, &b1s[nb]))
+                    return nb >= SWEEP_MAX ? bad_value(o, v, "at most 32 biases in [0, 1]") : USAGE_ERR;
+                nb++;
+            }
+            if (nb == 0)
+                return bad_value(o, v, "comma-separated biases in [0, 1]");
+            i++;
+        } else if (!strcmp(o, "--dlc-b1")) {
+            if (parse_f(o, v, 0.5, 10.0, &dlc_b1))
+                return USAGE_ERR;
+            i++;
+        } else if (!strcmp(o, "--dlc-gens")) {
+            if (parse_u(o, v, 0, 1000, &dlc_gens))
+                return USAGE_ERR;
+            i++;
+        } else {
+            fprintf(stderr, "steeropt sweep: unknown option '%s' (see --help)\n", o);
+            return USAGE_ERR;
+        }
+    }
+    if (c.resume_dir) {
+        fprintf(stderr, "steeropt sweep: --resume is not supported (each run is short; rerun)\n");
+        return USAGE_ERR;
+    }
+    if (nb == 0)
+        for (nb = 0; nb < 6; nb++)
+            b1s[nb] = 0.3 + 0.1 * nb;
+    const char *dir = c.out_dir ? c.out_dir : "build/steeropt-sweep";
+    if (mkdir_p(dir)) {
+        fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
+        return 1;
+    }
+    const unsigned threads = c.threads ? c.threads : ms_ga_pool_cores();
+    ms_ga_pool pool;
+    if (ms_ga_pool_start(&pool, threads))
+        return 1;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    ms_turn_opts to;
+    ms_turn_opts_default(&to);
+    double rad[SWEEP_MAX], slip[SWEEP_MAX], cost[SWEEP_MAX], J[SWEEP_MAX], genes[SWEEP_MAX][8];
+    int passed[SWEEP_MAX];
+    int rc = 0;
+    const double t0 = now_s();
+    for (int b = 0; b < nb && rc == 0; b++) {
+        ms_prob_turn t;
+        ms_prob_turn_init(&t, g_vehicle, &to, MS_TURN_FIT_BIASED, b1s[b]);
+        ms_ga_problem p;
+        ms_prob_turn_problem(&t, &p);
+        const char *field;
+        if (ms_ga_check(&c.set, &p, &field) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: setting %s is not allowed\n", field);
+            rc = USAGE_ERR;
+            break;
+        }
+        ms_ga_eval e;
+        uint32_t gens;
+        uint64_t evals;
+        ms_ga_termination term;
+        if (run_quiet(&c.set, &p, &pool, genes[b], &e, &gens, &evals, &term)) {
+            rc = 1;
+            break;
+        }
+        ms_turn_result tr;
+        if (ms_prob_turn_simulate(&t, genes[b], NULL, &tr) != MS_TURN_OK) {
+            rc = 1;
+            break;
+        }
+        rad[b] = tr.radius_mm;
+        slip[b] = tr.max_slip_deg;
+        J[b] = e.fitness;
+        /* the lane change with this configuration's maximum angles */
+        int32_t mdeg[8];
+        ms_prob_turn_mdeg(genes[b], mdeg);
+        ms_dlc_opts dop;
+        ms_dlc_opts_default(&dop);
+        ms_dlc_result dr;
+        if (dlc_gens == 0) {
+            const ms_dlc_status ds = ms_dlc_run_local(g_vehicle, &dop, &ms_lane_params_example, mdeg, NULL, &dr);
+            cost[b] = ds == MS_DLC_OK ? dr.cost_mm : NAN;
+            passed[b] = ds == MS_DLC_OK && dr.passed;
+        } else {
+            ms_prob_dlc d;
+            dop.stop_after_course = true;
+            ms_prob_dlc_init(&d, g_vehicle, &dop, mdeg, dlc_b1);
+            ms_ga_problem pd;
+            ms_prob_dlc_problem(&d, &pd);
+            ms_ga_settings ds = c.set;
+            ds.max_gen = (uint32_t)dlc_gens;
+            ds.use_avg_target = false;
+            ds.use_best_target = true;
+            ds.best_target = 0.0;
+            ds.selection = MS_GA_SEL_FITTEST_HALF;
+            ds.pairing = MS_GA_PAIR_RANDOM;
+            ds.mating = MS_GA_MATE_SINGLE_POINT;
+            ds.mutation = MS_GA_MUT_RESET;
+            double dg[MS_DLC_GENES];
+            ms_ga_eval de;
+            uint32_t dgen;
+            uint64_t dev;
+            ms_ga_termination dterm;
+            if (run_quiet(&ds, &pd, &pool, dg, &de, &dgen, &dev, &dterm)) {
+                rc = 1;
+                break;
+            }
+            cost[b] = -de.fitness;
+            passed[b] = de.fitness >= 0.0;
+        }
+        if (!c.quiet)
+            fprintf(stderr, "b1=%.2f: radius %.1f mm, max slip %.3f deg, J %.4f (%u generations, %s), "
+                            "lane change cost %.1f mm\n",
+                    b1s[b], rad[b], slip[b], J[b], gens, ms_ga_termination_name(term), cost[b]);
+    }
+    ms_ga_pool_stop(&pool);
+    if (rc)
+        return g_stop ? 130 : rc;
+    printf("problem=sweep\nsettings=pop %u, %s, %s, %s, %s, seed %" PRIu64 "\nthreads=%u\nwall_s=%.3f\n",
+           c.set.pop, ms_ga_selection_name(c.set.selection), ms_ga_pairing_name(c.set.pairing),
+           ms_ga_mating_name(c.set.mating), ms_ga_mutation_name(c.set.mutation), c.set.seed, threads,
+           now_s() - t0);
+    printf("dlc_test=%s\n", dlc_gens ? "lane-change GA per configuration" : "hand-picked lane-change function");
+    for (int b = 0; b < nb; b++)
+        printf("b1_%.2f_radius_mm=%.3f\nb1_%.2f_max_slip_deg=%.4f\nb1_%.2f_fitness=%.6f\nb1_%.2f_dlc_cost_mm=%.3f\n"
+               "b1_%.2f_dlc_passed=%d\n",
+               b1s[b], rad[b], b1s[b], slip[b], b1s[b], J[b], b1s[b], cost[b], b1s[b], passed[b]);
+    char path[1100];
+    path_in(path, sizeof path, dir, "sweep.csv");
+    char tmpp[1200];
+    snprintf(tmpp, sizeof tmpp, "%s.tmp", path);
+    FILE *f = fopen(tmpp, "w");
+    if (f) {
+        fprintf(f, "b1,radius_mm,max_slip_deg,fitness,dlc_cost_mm,dlc_passed,L1,L2,L3,L4,R1,R2,R3,R4\n");
+        for (int b = 0; b < nb; b++) {
+            fprintf(f, "%.3f,%.3f,%.4f,%.6f,%.3f,%d", b1s[b], rad[b], slip[b], J[b], cost[b], passed[b]);
+            for (int k = 0; k < 8; k++)
+                fprintf(f, ",%.1f", genes[b][k]);
+            fputc('\n', f);
+        }
+        if (fclose(f) || rename(tmpp, path))
+            rc = 1;
+    } else {
+        rc = 1;
+    }
+    printf("sweep_csv=%s\n", path);
+    /* the trade-off: max slip against radius, one point per bias */
+    double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+    ms_svg_extend_range(&xlo, &xhi, rad, 1, (size_t)nb);
+    ms_svg_extend_range(&ylo, &yhi, slip, 1, (size_t)nb);
+    ms_svg_nice_range(&xlo, &xhi);
+    ms_svg_nice_range(&ylo, &yhi);
+    path_in(path, sizeof path, dir, "tradeoff.svg");
+    ms_svg sv;
+    if (ms_svg_open(&sv, path, 800, 500, "radius / slip trade-off over the bias b1")) {
+        ms_svg_panel(&sv, 80, 50, 680, 380, xlo, xhi, ylo, yhi, "optimised configurations by radius bias b1",
+                     "curb-to-curb radius (mm)", "max tire slip (deg)");
+        ms_svg_line(&sv, rad, 1, slip, 1, (size_t)nb, "#1f77b4", 1.0, "4,3", NULL);
+        ms_svg_markers(&sv, rad, 1, slip, 1, (size_t)nb, "#1f77b4", 'o', 6.0, "GA best per b1");
+        for (int b = 0; b < nb; b++) {
+            char lab[48];
+            snprintf(lab, sizeof lab, "b1 %.2f%s", b1s[b], passed[b] ? " (DLC pass)" : "");
+            ms_svg_text(&sv, rad[b], slip[b], "start", lab);
+        }
+        ms_svg_legend(&sv, 0);
+        if (!ms_svg_close(&sv))
+            rc = 1;
+    } else {
+        rc = 1;
+    }
+    printf("tradeoff_svg=%s\n", path);
+    printf("\n%6s %12s %12s %10s %14s\n", "b1", "radius (mm)", "slip (deg)", "J", "DLC cost (mm)");
+    for (int b = 0; b < nb; b++)
+        printf("%6.2f %12.1f %12.3f %10.4f %14.1f%s\n", b1s[b], rad[b], slip[b], J[b], cost[b],
+               passed[b] ? "  pass" : "");
+    return rc;
+}
+
 /* ---- main ----------------------------------------------------------------- */
 
 static void usage(FILE *f)
@@ -1175,6 +1430,7 @@ static void usage(FILE *f)
                "  turn       optimise the 8 maximum angles for the steady turn (--run 1..6: Table 4.4)\n"
                "  dlc        tune the lane-change steering function for given maximum angles\n"
                "  calibrate  fit the reference vehicle's unknowns to METHOD.md 1.1\n"
+               "  sweep      one turning optimisation per bias b1: trade-off + lane-change test\n"
                "  sphere     synthetic problem (tests, engine benchmark)\n"
                "run 'steeropt COMMAND --help' for the options of a command\n");
 }
@@ -1196,10 +1452,12 @@ int main(int argc, char **argv)
         rc = cmd_dlc(argc - 1, argv + 1);
     else if (!strcmp(argv[1], "calibrate"))
         rc = cmd_calibrate(argc - 1, argv + 1);
+    else if (!strcmp(argv[1], "sweep"))
+        rc = cmd_sweep(argc - 1, argv + 1);
     else if (!strcmp(argv[1], "sphere"))
         rc = cmd_sphere(argc - 1, argv + 1);
     else {
-        fprintf(stderr, "steeropt: unknown command '%s' (allowed: turn, dlc, calibrate, sphere)\n", argv[1]);
+        fprintf(stderr, "steeropt: unknown command '%s' (allowed: turn, dlc, calibrate, sweep, sphere)\n", argv[1]);
         return USAGE_ERR;
     }
     fflush(stdout);

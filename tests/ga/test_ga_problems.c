@@ -130,7 +130,9 @@ static void test_dlc_gene_rules(void)
     ms_prob_dlc d;
     ms_dlc_opts o;
     ms_dlc_opts_default(&o);
-    MS_CHECK(ms_prob_dlc_init(&d, &ms_vehicle_ref8x8, &o, NULL));
+    MS_CHECK(ms_prob_dlc_init(&d, &ms_vehicle_ref8x8, &o, NULL, MS_LANE_B1_FIXED_S));
+    ms_prob_dlc d_bad;
+    MS_CHECK(!ms_prob_dlc_init(&d_bad, &ms_vehicle_ref8x8, &o, NULL, 0.1));
     ms_ga_problem p;
     ms_prob_dlc_problem(&d, &p);
     MS_CHECK_EQ_INT(p.n_genes, 7);
@@ -141,7 +143,7 @@ static void test_dlc_gene_rules(void)
         double g[7];
         p.init(p.ctx, &r, g);
         ms_lane_params lp;
-        ms_prob_dlc_params(g, &lp);
+        ms_prob_dlc_params(&d, g, &lp);
         ms_lane_check why;
         if (!ms_lane_params_in_gene_range(&lp, &why) && bad++ == 0)
             MS_CHECK_MSG(0, "init gave %s outside the construction rule (%s)", ms_lane_param_name(why.param), why.rule);
