@@ -163,7 +163,8 @@ static void update_authority(ms_steer *s, ms_q16_t speed)
 /* Outer-wheel angle of axle ax for an inner angle d (any sign), METHOD.md
  * eq. 5.4 with l from eq. 5.5, in the form
  *   tan(delta_o) = sin(d) sprod / (cos(d) sprod + sin(d) sdiff)
- * (multiply eq. 5.4's numerator and denominator by sin(i) sin(o) sin(d)):
+ * (eq. 5.4 is tan(delta_o) = sin(d) / (cos(d) + k sin(d)) with
+ * k = w / l = sdiff / sprod; multiply through by sprod):
  * no cotangent, no division, no singularity at d = 0 or small maxima. */
 static ms_q29_t ackermann_outer(const ms_steer *s, unsigned ax, ms_q29_t d)
 {
@@ -176,11 +177,12 @@ static ms_q29_t ackermann_outer(const ms_steer *s, unsigned ax, ms_q29_t d)
     return d < 0 ? -o : o;
 }
 
-static bool demand_stale(uint32_t now, uint32_t t, uint32_t timeout)
+static bool is_stale(uint32_t now, uint32_t t, uint32_t timeout)
 {
-    uint32_t age = now - t;  /* wrap-around safe */
-    /* A timestamp "in the future" (age >= 2^31) is as untrustworthy as an old one. */
-    return age > timeout;    /* timeout <= INT32_MAX, so future stamps count as stale */
+    /* Wrap-around safe.  A time stamp "in the future" gives age >= 2^31 >
+     * timeout (validated <= INT32_MAX): as untrustworthy as an old one. */
+    uint32_t age = now - t;
+    return age > timeout;
 }
 
 uint32_t ms_steer_step(ms_steer *s, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out)
@@ -195,13 +197,13 @@ uint32_t ms_steer_step(ms_steer *s, const ms_steer_input *in, uint32_t now_us, m
         (unsigned)in->demand_kind > (unsigned)MS_DEMAND_ANGLE) {
         st |= MS_ST_BAD_INPUT;
     } else {
-        if (demand_stale(now_us, in->demand_time_us, s->par.demand_timeout_us))
+        if (is_stale(now_us, in->demand_time_us, s->par.demand_timeout_us))
             st |= MS_ST_DEMAND_TIMEOUT;
         int32_t lim = in->demand_kind == MS_DEMAND_FRACTION ? MS_Q29_ONE
                                                             : abs32(cfg->axle[ref].max_inner_rad);
         if (in->demand < -lim || in->demand > lim)
             st |= MS_ST_DEMAND_RANGE;
-        if (!in->speed_valid || demand_stale(now_us, in->speed_time_us, s->par.speed_timeout_us))
+        if (!in->speed_valid || is_stale(now_us, in->speed_time_us, s->par.speed_timeout_us))
             st |= MS_ST_SPEED_MISSING;
         else if (in->speed_mps < -s->par.speed_max_mps || in->speed_mps > s->par.speed_max_mps)
             st |= MS_ST_SPEED_RANGE;
