@@ -102,6 +102,12 @@ static void test_timing_500k_at_42mhz(void)
     MS_CHECK_EQ_INT(t.sample_point_permille, 857);
     /* BTR: SJW-1 = 0, TS2-1 = 1 at bit 20, TS1-1 = 10 at bit 16, BRP-1 = 5. */
     MS_CHECK_EQ_INT(ms_bxcan_btr_value(&t), 0x001A0005);
+    /* STM32F4 out of reset (16 MHz HSI, APB1 undivided): 87.5 % exactly, 16 tq. */
+    MS_CHECK_EQ_INT(ms_bxcan_timing_compute(16000000u, 500000u, 875u, &t), MS_HAL_OK);
+    MS_CHECK_EQ_INT(t.brp, 2);
+    MS_CHECK_EQ_INT(t.ts1, 13);
+    MS_CHECK_EQ_INT(t.ts2, 2);
+    MS_CHECK_EQ_INT(t.sample_point_permille, 875);
 }
 
 static void test_timing_properties(void)
