@@ -21,3 +21,6 @@ TESTS += $(BUILD)/tests/test_plots
 $(BUILD)/tests/test_plots: $(call obj,tests/maneuver/test_plots.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
 TEST_SCRIPTS += tests/maneuver/test_steersim_dlc.sh
+BENCHES += $(BUILD)/bench_dlc
+$(BUILD)/bench_dlc: $(call obj,tests/maneuver/bench_dlc.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)

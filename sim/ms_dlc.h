@@ -41,7 +41,7 @@
 #include "ms_trace.h"
 
 #define MS_DLC_COST_DT_S    0.01          /* cost sampling interval (s): scales the cost */
-#define MS_DLC_DEFAULT_DT_S 0.002         /* model step (s) */
+#define MS_DLC_DEFAULT_DT_S 0.001         /* model step (s): cost within 2 % of dt -> 0 (docs/maneuvers.md) */
 #define MS_DLC_SPEED_KMH    80.0
 
 /* The lane-change study's maximum angles (METHOD.md 5), thesis-sign millidegrees

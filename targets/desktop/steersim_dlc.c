@@ -32,7 +32,7 @@ static void usage(FILE *f, const char *cmd)
             "  --speed KMH        target speed (default 80; allowed 1.8 .. 120)\n"
             "  --duration S       simulated time (default 20; allowed (0, 600])\n"
             "  --start M          course start ahead of the initial CoG (default 42)\n"
-            "  --dt S             model step, must divide 0.01 (default 0.002)\n"
+            "  --dt S             model step, must divide 0.01 (default 0.001)\n"
             "  --model NAME       nonlinear (default) or bicycle\n"
             "  --vehicle FILE     vehicle file (data/ref8x8.veh is the built-in one)\n"
             "  --tire FILE        PAC2002 .tir file (overrides the vehicle file's)\n"
