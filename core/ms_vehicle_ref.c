@@ -7,17 +7,17 @@
 #include "ms_vehicle.h"
 
 #define AXLE(x)                                                                           \
-    { .x_m = MS_R(x), .track_m = MS_R(2.40), .unsprung_mass_kg = MS_R(1400.0),             \
+    { .x_m = MS_R(x), .track_m = MS_R(2.3016), .unsprung_mass_kg = MS_R(1400.0),             \
       .spring_rate_n_per_m = MS_R(150000.0), .roll_stiffness_share = MS_R(0.25),           \
       .roll_centre_height_m = MS_R(0.30), .drive_share = MS_R(0.25) }
 
 const ms_vehicle_params ms_vehicle_ref8x8 = {
     .n_axles = 4,
     .mass_kg = MS_R(24500.0),
-    .cog_height_m = MS_R(1.35),
+    .cog_height_m = MS_R(1.1751),
     .yaw_inertia_kgm2 = MS_R(145000.0),
     .roll_inertia_kgm2 = MS_R(21500.0),
-    .roll_stiffness_nm_per_rad = MS_R(760000.0),
+    .roll_stiffness_nm_per_rad = MS_R(608400.0),
     .roll_damping_nms_per_rad = MS_R(120000.0),
     .wheel_inertia_kgm2 = MS_R(30.0),
     .drive_torque_max_nm = MS_R(60000.0),
@@ -29,7 +29,7 @@ const ms_vehicle_params ms_vehicle_ref8x8 = {
     .body_width_m = MS_R(2.9),
     .speed_kp_per_mps = MS_R(1.0),
     .speed_ki_per_m = MS_R(0.5),
-    .axle = { AXLE(2.50), AXLE(0.95), AXLE(-0.95), AXLE(-2.50) },
+    .axle = { AXLE(2.5994), AXLE(0.9878), AXLE(-0.9878), AXLE(-2.5994) },
     .tire = {
         .fnomin_n = MS_R(35000.0),
         .unloaded_radius_m = MS_R(0.63),
@@ -37,7 +37,7 @@ const ms_vehicle_params ms_vehicle_ref8x8 = {
         .vertical_stiffness_n_per_m = MS_R(1.0e6),
         .lfzo = MS_R(1.0), .lcx = MS_R(1.0), .lmux = MS_R(1.0), .lex = MS_R(1.0),
         .lkx = MS_R(1.0), .lhx = MS_R(1.0), .lvx = MS_R(1.0),
-        .lcy = MS_R(1.0), .lmuy = MS_R(1.0), .ley = MS_R(1.0), .lky = MS_R(1.0),
+        .lcy = MS_R(1.0), .lmuy = MS_R(1.0), .ley = MS_R(1.0), .lky = MS_R(0.9203),
         .lhy = MS_R(1.0), .lvy = MS_R(1.0),
         .lxal = MS_R(1.0), .lyka = MS_R(1.0), .lvyka = MS_R(1.0), .lsgal = MS_R(1.0),
         .pcx1 = MS_R(1.7204), .pdx1 = MS_R(0.77751), .pdx2 = MS_R(0.0),

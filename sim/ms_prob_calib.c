@@ -13,8 +13,10 @@ static const char *const gene_names[MS_CALIB_GENES] = {"track_m", "axle_x_scale"
                                                        "cog_height_m", "roll_stiffness_nm_per_rad"};
 static const char *const fig_names[MS_CALIB_FIGURES] = {"radius_mm", "max_slip_deg", "lat_acc_body_g",
                                                         "roll_deg"};
-static const double glo[MS_CALIB_GENES] = {2.20, 0.85, 0.50, 1.00, 3.0e5};
-static const double ghi[MS_CALIB_GENES] = {2.60, 1.15, 2.50, 1.70, 1.5e6};
+/* Bounds: docs/model.md's plausible ranges for the reference vehicle's class; the axle
+ * layout within +-10 % of the MROLE 8x8's. */
+static const double glo[MS_CALIB_GENES] = {2.30, 0.90, 0.70, 1.10, 4.0e5};
+static const double ghi[MS_CALIB_GENES] = {2.50, 1.10, 1.30, 1.60, 1.2e6};
 
 const char *ms_calib_gene_name(unsigned k) { return k < MS_CALIB_GENES ? gene_names[k] : "?"; }
 const char *ms_calib_figure_name(unsigned i) { return i < MS_CALIB_FIGURES ? fig_names[i] : "?"; }

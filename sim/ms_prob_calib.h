@@ -5,15 +5,15 @@
  * lateral acceleration 0.202 g (read as the body-fixed accelerometer value,
  * REFERENCE-VEHICLE.md) and roll 3.658 deg.  The unknown parameters fitted:
  *
- *   track_m (all axles)        [2.20, 2.60] m   the curb point's lateral offset: the radius
- *   axle_x_scale               [0.85, 1.15]     all axle positions x_i scaled about the CoG:
+ *   track_m (all axles)        [2.30, 2.50] m   the curb point's lateral offset: the radius
+ *   axle_x_scale               [0.90, 1.10]     all axle positions x_i scaled about the CoG:
  *                                               the turn centre and the curb point's
  *                                               longitudinal offset, so the ratio of the
  *                                               CoG radius (lateral acceleration) to the
  *                                               curb radius
- *   tire.lky                   [0.50, 2.50]     cornering-stiffness scale: the slip angles
- *   cog_height_m               [1.00, 1.70] m   roll moment and load transfer
- *   roll_stiffness_nm_per_rad  [3e5, 1.5e6]     roll angle, hence g sin(roll) in the
+ *   tire.lky                   [0.70, 1.30]     cornering-stiffness scale: the slip angles
+ *   cog_height_m               [1.10, 1.60] m   roll moment and load transfer
+ *   roll_stiffness_nm_per_rad  [4e5, 1.2e6]     roll angle, hence g sin(roll) in the
  *                                               body-fixed lateral acceleration
  *
  * Each has a dominant effect on one figure (the radius has two, through the

@@ -186,6 +186,23 @@ static void test_calib_targets_and_apply(void)
                      ms_calib_gene_name((unsigned)k), g[k]);
 }
 
+/* The built-in vehicle is the calibrated one: the original configuration reproduces
+ * METHOD.md 1.1 within the published figures' last digit (the calibration's scales). */
+static void test_builtin_vehicle_reproduces_published_figures(void)
+{
+    ms_prob_calib c;
+    ms_turn_opts o;
+    ms_turn_opts_default(&o);
+    ms_prob_calib_init(&c, &ms_vehicle_ref8x8, &o);
+    double g[MS_CALIB_GENES], fig[MS_CALIB_FIGURES], f;
+    ms_prob_calib_current(&c, g);
+    MS_CHECK(ms_prob_calib_figures(&c, g, fig, &f) == MS_TURN_OK);
+    static const double tol[MS_CALIB_FIGURES] = {1.0, 0.01, 0.001, 0.01}; /* mm, deg, g, deg */
+    for (int i = 0; i < MS_CALIB_FIGURES; i++)
+        MS_CHECK_MSG(fabs(fig[i] - ms_calib_target[i]) <= tol[i], "%s = %.5f, published %.5f +- %g",
+                     ms_calib_figure_name((unsigned)i), fig[i], ms_calib_target[i], tol[i]);
+}
+
 static void test_cfgfile_roundtrip_and_errors(void)
 {
     char path[] = "/tmp/ms_cfgXXXXXX";
@@ -233,6 +250,7 @@ int main(void)
     MS_RUN(test_turn_fitness_formula);
     MS_RUN(test_dlc_gene_rules);
     MS_RUN(test_calib_targets_and_apply);
+    MS_RUN(test_builtin_vehicle_reproduces_published_figures);
     MS_RUN(test_cfgfile_roundtrip_and_errors);
     return ms_test_finish();
 }
