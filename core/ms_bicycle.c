@@ -30,6 +30,7 @@ ms_veh_status ms_bicycle_reset(ms_bicycle *b, const ms_vehicle_init_opts *ic, ms
     b->x = ic->x_m;
     b->y = ic->y_m;
     b->psi = ic->yaw_rad;
+    b->ct = b->cx = b->cy = b->cpsi = 0;
     b->u = ic->speed_mps;
     b->v = 0;
     b->r = 0;
@@ -109,10 +110,10 @@ ms_veh_status ms_bicycle_step(ms_bicycle *b, const ms_real *steer_rad, ms_real t
     ms_real half = MS_R(0.5) * dt * b->r;
     ms_real pm = b->psi + half;
     ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * sinc_small(half);
-    b->x += k * (b->u * cp - b->v * sp);
-    b->y += k * (b->u * sp + b->v * cp);
-    b->psi += dt * b->r;
-    b->t += dt;
+    ms_kahan_add(&b->x, &b->cx, k * (b->u * cp - b->v * sp));
+    ms_kahan_add(&b->y, &b->cy, k * (b->u * sp + b->v * cp));
+    ms_kahan_add(&b->psi, &b->cpsi, dt * b->r);
+    ms_kahan_add(&b->t, &b->ct, dt);
     b->ay_prev = ay;
     if (!ms_isfinite(b->v) || !ms_isfinite(b->r) || !ms_isfinite(b->x) || !ms_isfinite(b->y))
         return bfail(err, MS_VEH_E_NONFINITE, "state");

@@ -35,6 +35,17 @@ static inline ms_real ms_min(ms_real a, ms_real b) { return a < b ? a : b; }
 static inline ms_real ms_max(ms_real a, ms_real b) { return a > b ? a : b; }
 static inline ms_real ms_clamp(ms_real x, ms_real lo, ms_real hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
+/* Compensated (Kahan) accumulation: *sum += x with the rounding error kept in
+ * *comp.  Positions and heading are sums of ten thousands of small steps; in
+ * single precision plain summation would drift by millimetres. */
+static inline void ms_kahan_add(ms_real *sum, ms_real *comp, ms_real x)
+{
+    ms_real y = x - *comp;
+    ms_real t = *sum + y;
+    *comp = (t - *sum) - y;
+    *sum = t;
+}
+
 #define MS_PI MS_R(3.14159265358979323846)
 #define MS_G_MPS2 MS_R(9.80665)   /* standard gravity */
 

@@ -204,6 +204,7 @@ ms_veh_status ms_vehicle_reset(ms_vehicle *v, const ms_vehicle_init_opts *ic, ms
     v->x = ic->x_m;
     v->y = ic->y_m;
     v->psi = ic->yaw_rad;
+    v->ct = v->cx = v->cy = v->cpsi = 0;
     v->u = ic->speed_mps;
     v->v = 0;
     v->r = 0;
@@ -412,10 +413,10 @@ ms_veh_status ms_vehicle_step(ms_vehicle *v, const ms_real *steer_rad, ms_real t
     ms_real half = MS_R(0.5) * dt * v->r;
     ms_real pm = v->psi + half;
     ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * sinc_small(half);
-    v->x += k * (v->u * cp - v->v * sp);
-    v->y += k * (v->u * sp + v->v * cp);
-    v->psi += dt * v->r;
-    v->t += dt;
+    ms_kahan_add(&v->x, &v->cx, k * (v->u * cp - v->v * sp));
+    ms_kahan_add(&v->y, &v->cy, k * (v->u * sp + v->v * cp));
+    ms_kahan_add(&v->psi, &v->cpsi, dt * v->r);
+    ms_kahan_add(&v->t, &v->ct, dt);
     v->ax_prev = ax_;
     v->ay_prev = ay_;
 
