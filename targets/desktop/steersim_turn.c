@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_cfgfile.h"
 #include "ms_plots.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
@@ -26,6 +27,8 @@ static void turn_usage(FILE *f)
             "  --angles L1,..,Ln,R1,..,Rn  maximum angles, deg, thesis signs (left turn);\n"
             "                        2 per axle; default: the original configuration\n"
             "                        -27,-13.7,13.7,27,-23,-8.39,8.39,23\n"
+            "  --config FILE         maximum angles from a configuration file (steeropt's best.cfg,\n"
+            "                        format in sim/ms_cfgfile.h); instead of --angles\n"
             "  --speed KMH           target speed, km/h (default 10; allowed 1.8..162)\n"
             "  --model NAME          nonlinear (default) or bicycle\n"
             "  --vehicle FILE        vehicle file (data/ref8x8.veh is the built-in one)\n"
@@ -74,7 +77,7 @@ int steersim_turn_main(int argc, char **argv)
     ms_turn_opts o;
     ms_turn_opts_default(&o);
     ms_vehicle_params vp = ms_vehicle_ref8x8;
-    const char *angles = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL, *svg = NULL;
+    const char *angles = NULL, *config = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL, *svg = NULL;
     double csv_interval = 0.05, v;
     int allow_unsteady = 0;
     char err[1024];
@@ -100,6 +103,8 @@ int steersim_turn_main(int argc, char **argv)
         const char *val = argv[++i];
         if (!strcmp(a, "--angles")) {
             angles = val;
+        } else if (!strcmp(a, "--config")) {
+            config = val;
         } else if (!strcmp(a, "--speed")) {
             if (parse_num(a, val, 1.8, 162.0, &v))
                 return 2;
@@ -174,6 +179,10 @@ int steersim_turn_main(int argc, char **argv)
 
     const unsigned nw = 2u * vp.n_axles;
     int32_t mdeg[MS_MAX_WHEELS];
+    if (angles && config) {
+        fprintf(stderr, "steersim turn: give --angles or --config, not both\n");
+        return 2;
+    }
     if (angles) {
         const char *s = angles;
         unsigned n = 0;
@@ -195,6 +204,18 @@ int steersim_turn_main(int argc, char **argv)
                     n, nw, nw / 2, nw / 2);
             return 2;
         }
+    } else if (config) {
+        ms_maxangles ma;
+        if (ms_cfgfile_load(config, &ma, err, sizeof err)) {
+            fprintf(stderr, "steersim turn: --config: %s\n", err);
+            return 2;
+        }
+        if (ma.n_axles != vp.n_axles) {
+            fprintf(stderr, "steersim turn: --config %s has %u axles, the vehicle %u\n", config,
+                    (unsigned)ma.n_axles, (unsigned)vp.n_axles);
+            return 2;
+        }
+        memcpy(mdeg, ma.thesis_mdeg, nw * sizeof mdeg[0]);
     } else {
         if (vp.n_axles != 4) {
             fprintf(stderr, "steersim turn: the vehicle has %u axles: give --angles (%u values)\n",
