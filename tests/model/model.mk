@@ -29,3 +29,6 @@ $(BUILD)/obj/float/%.o: %.c
 TESTS += $(BUILD)/tests/test_vehicle_float
 $(BUILD)/tests/test_vehicle_float: $(patsubst %.c,$(BUILD)/obj/float/%.o,$(MODEL_FLOAT_SRCS)) $(LIBCORE)
 	$(LINK)
+
+# Command-line tests of build/steersim turn.
+TEST_SCRIPTS += tests/model/test_steersim_turn.sh
