@@ -10,24 +10,23 @@
 static const ms_lane_params straight = { 0, 3.25, 0, 3.8, 0, 5.3, 0, 6.0 };  /* d(t) = 0 */
 static const ms_lane_params thesis_like = { 3.6, 3.25, 4.1, 3.8, 3.6, 5.3, 4.1, 6.0 };
 
-/* Expected cost of a straight run at y = 0, from the course and the body alone:
- * each corner stays at y = +-width/2 and spends (section length / v) / COST_DT
- * samples in each section. */
-static double straight_cost(const ms_course *c, double half_w, double v, double *quant)
+/* Expected cost of a straight run at y = 0, from the course and the body alone,
+ * per section: each corner stays at y = +-width/2 and spends
+ * (section length / v) / COST_DT samples in each section; quant[s] is the
+ * sampling uncertainty (+-1 sample per corner and section). */
+static void straight_cost(const ms_course *c, double half_w, double v, double *sec, double *quant)
 {
-    double sum = 0.0;
-    *quant = 0.0;
     for (int s = 0; s < c->n_sec; s++) {
         double n_samples = (c->sec[s].x1_m - c->sec[s].x0_m) / v / MS_DLC_COST_DT_S;
+        sec[s] = quant[s] = 0.0;
         for (int side = -1; side <= 1; side += 2) {
             double y = side * half_w, vio = 0.0;
             if (y < c->sec[s].y_lo_m) vio = c->sec[s].y_lo_m - y;
             if (y > c->sec[s].y_hi_m) vio = y - c->sec[s].y_hi_m;
-            sum += 2.0 * 1000.0 * vio * n_samples;     /* front and rear corner of that side */
-            *quant += 2.0 * 1000.0 * vio * 1.0;        /* +-1 sample per corner and section */
+            sec[s] += 2.0 * 1000.0 * vio * n_samples;   /* front and rear corner of that side */
+            quant[s] += 2.0 * 1000.0 * vio;
         }
     }
-    return sum;
 }
 
 static void test_straight_run_fails_with_expected_cost(void)
@@ -37,13 +36,20 @@ static void test_straight_run_fails_with_expected_cost(void)
     ms_dlc_result r;
     MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, &straight, NULL, NULL, &r), MS_DLC_OK);
     MS_CHECK(!r.passed);
-    double quant;
+    double sec[MS_COURSE_SECTIONS], quant[MS_COURSE_SECTIONS], expect = 0.0, q = 0.0;
     double v = 0.5 * (r.min_speed_kmh + r.max_speed_kmh) / 3.6;
-    double expect = straight_cost(&r.course, 0.5 * (double)ms_vehicle_ref8x8.body_width_m, v, &quant);
-    /* the order: the offset lane dominates (~0.9e6 mm for the built-in 8x8) */
+    straight_cost(&r.course, 0.5 * (double)ms_vehicle_ref8x8.body_width_m, v, sec, quant);
+    for (int s = 0; s < MS_COURSE_SECTIONS; s++) {
+        MS_CHECK_MSG(fabs(r.cost.section_cost_mm[s] - sec[s]) <= quant[s] + 0.01 * sec[s],
+                     "%s: cost %.1f, expected %.1f +- %.1f", ms_course_section_name(s), r.cost.section_cost_mm[s],
+                     sec[s], quant[s] + 0.01 * sec[s]);
+        expect += sec[s];
+        q += quant[s];
+    }
+    /* the order: the offset lane dominates (~1e6 mm for the built-in 8x8) */
     MS_CHECK(expect > 1e5);
-    MS_CHECK_NEAR(r.cost_mm, expect, quant + 0.01 * expect);
-    MS_CHECK(r.cost.section_cost_mm[MS_SEC_OFFSET] > 0.95 * r.cost_mm);
+    MS_CHECK(sec[MS_SEC_OFFSET] > 0.5 * expect);
+    MS_CHECK_NEAR(r.cost_mm, expect, q + 0.01 * expect);
     MS_CHECK(fabs(r.final_y_m) < 1e-6);   /* straight means straight */
     MS_CHECK(r.max_slip_deg < 0.01);
     /* on the body-width basis the entry lane fits the body: no cost there */

@@ -111,7 +111,8 @@ static void test_dlc_plot_marks_violations(void)
      * the plot keeps one mark per sample (the first violating corner), 0.01 s apart */
     int marks = violation_marks(b);
     double v = (r.min_speed_kmh + r.max_speed_kmh) / 2 / 3.6;
-    double expect = (r.course.sec[MS_SEC_OFFSET].x1_m - r.course.sec[MS_SEC_OFFSET].x0_m + 8.0) / v / 0.01;
+    double body_len = (double)ms_vehicle_ref8x8.body_front_m + (double)ms_vehicle_ref8x8.body_rear_m;
+    double expect = (r.course.sec[MS_SEC_OFFSET].x1_m - r.course.sec[MS_SEC_OFFSET].x0_m + body_len) / v / 0.01;
     MS_CHECK_MSG(fabs(marks - expect) <= 3, "%d violation marks, expected about %.1f", marks, expect);
     MS_CHECK(strstr(b, "FAILED") != NULL);
     MS_CHECK(strstr(b, "Tire normal force per wheel") != NULL);
