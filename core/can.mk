@@ -48,3 +48,6 @@ TEST_SCRIPTS += tests/can/test_steerd.sh
 BENCHES += $(BUILD)/bench/bench_can_node tests/can/bench_steerd.sh
 $(BUILD)/bench/bench_can_node: $(call obj,tests/can/bench_node.c hal/mem/ms_hal_mem.c) $(LIBCORE)
 	$(LINK)
+
+# The codec/E2E/node/golden objects are freestanding and float-free (x86-64 and Cortex-M3).
+TEST_SCRIPTS += tests/can/check_freestanding.sh

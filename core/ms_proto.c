@@ -135,13 +135,16 @@ bool ms_proto_find_signal(ms_msg_index m, const char *name, size_t *out)
     return false;
 }
 
-/* round(v / 2^s), ties away from zero; exact for |v| < 2^62. */
+/* round(v / 2^s), ties away from zero; exact for |v| < 2^62.  Shifts of the
+ * magnitude, not a division: no 64-bit divide helper on a Cortex-M. */
 static int64_t shr_round(int64_t v, uint8_t s)
 {
     if (s == 0u)
         return v;
-    int64_t half = (int64_t)1 << (s - 1u);
-    return v >= 0 ? (v + half) / ((int64_t)1 << s) : -((-v + half) / ((int64_t)1 << s));
+    uint64_t half = (uint64_t)1 << (s - 1u);
+    uint64_t mag = v >= 0 ? (uint64_t)v : (uint64_t)0 - (uint64_t)v;
+    int64_t q = (int64_t)((mag + half) >> s);
+    return v >= 0 ? q : -q;
 }
 
 int64_t ms_proto_quantize(const ms_signal_def *s, int64_t v)
