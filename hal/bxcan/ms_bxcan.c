@@ -214,25 +214,31 @@ ms_hal_status ms_bxcan_init(ms_bxcan *dev, ms_bxcan_regs *regs, const ms_bxcan_c
     return MS_HAL_OK;
 }
 
-ms_hal_status ms_bxcan_send(ms_bxcan *dev, const ms_can_frame *f)
+static void tx_lock(const ms_bxcan *dev)
 {
-    if (dev == NULL || f == NULL || f->len > MS_CAN_MAX_DLC || (f->flags & MS_CAN_FLAG_ERROR) ||
-        f->id > ((f->flags & MS_CAN_FLAG_EXTENDED) ? EXT_ID_MAX : STD_ID_MAX))
-        return MS_HAL_EINVAL;
-    ms_bxcan_regs *r = dev->regs;
-    if (rd(&r->ESR) & MS_BXCAN_ESR_BOFF) {
-        dev->err.tx_dropped++;
-        return MS_HAL_EBUSOFF;
+    if (dev->cfg.enable_irqs && dev->cfg.irq_lock != NULL)
+        dev->cfg.irq_lock(dev->cfg.clock_ctx);
+}
+
+static void tx_unlock(const ms_bxcan *dev)
+{
+    if (dev->cfg.enable_irqs && dev->cfg.irq_unlock != NULL)
+        dev->cfg.irq_unlock(dev->cfg.clock_ctx);
+}
+
+static int free_mailbox(const ms_bxcan *dev)
+{
+    const uint32_t tsr = rd(&dev->regs->TSR);
+    for (int m = 0; m < 3; ++m) {
+        if (tsr & MS_BXCAN_TSR_TME((uint32_t)m))
+            return m;
     }
-    const uint32_t tsr = rd(&r->TSR);
-    uint32_t m = 0;
-    while (m < 3u && !(tsr & MS_BXCAN_TSR_TME(m)))
-        ++m;
-    if (m == 3u) {
-        dev->err.tx_dropped++;
-        return MS_HAL_EBUSY;
-    }
-    ms_bxcan_tx_mailbox *mb = &r->tx[m];
+    return -1;
+}
+
+static void mailbox_write(ms_bxcan *dev, unsigned m, const ms_can_frame *f, uint64_t queued_us)
+{
+    ms_bxcan_tx_mailbox *mb = &dev->regs->tx[m];
     uint32_t tir = (f->flags & MS_CAN_FLAG_EXTENDED) ? (f->id << 3) | MS_BXCAN_IR_IDE
                                                      : f->id << 21;
     if (f->flags & MS_CAN_FLAG_RTR)
@@ -242,10 +248,70 @@ ms_hal_status ms_bxcan_send(ms_bxcan *dev, const ms_can_frame *f)
     wr(&mb->TDTR, f->len);
     wr(&mb->TDLR, (uint32_t)d[0] | (uint32_t)d[1] << 8 | (uint32_t)d[2] << 16 | (uint32_t)d[3] << 24);
     wr(&mb->TDHR, (uint32_t)d[4] | (uint32_t)d[5] << 8 | (uint32_t)d[6] << 16 | (uint32_t)d[7] << 24);
-    dev->tx_queued_us[m] = now_or_zero(dev);
+    dev->tx_queued_us[m] = queued_us;
     wr(&mb->TIR, tir | MS_BXCAN_TIR_TXRQ);
-    dev->err.tx_frames++;
+}
+
+/* Move queued frames into free mailboxes, oldest first.  Caller holds the
+ * TX lock (or is the TX ISR). */
+static void txq_drain(ms_bxcan *dev)
+{
+    while (dev->txq_tail != dev->txq_head) {
+        const int m = free_mailbox(dev);
+        if (m < 0)
+            return;
+        const ms_can_frame *f = &dev->txq[dev->txq_tail];
+        mailbox_write(dev, (unsigned)m, f, f->timestamp_us);
+        dev->txq_tail = (uint16_t)((dev->txq_tail + 1u) % dev->txq_cap);
+    }
+}
+
+ms_hal_status ms_bxcan_set_tx_queue(ms_bxcan *dev, ms_can_frame *queue, uint16_t cap)
+{
+    if (dev == NULL || queue == NULL || cap < 2u ||
+        (dev->cfg.enable_irqs && (dev->cfg.irq_lock == NULL || dev->cfg.irq_unlock == NULL)))
+        return MS_HAL_EINVAL;
+    dev->txq = queue;
+    dev->txq_cap = cap;
+    dev->txq_head = 0u;
+    dev->txq_tail = 0u;
     return MS_HAL_OK;
+}
+
+ms_hal_status ms_bxcan_send(ms_bxcan *dev, const ms_can_frame *f)
+{
+    if (dev == NULL || f == NULL || f->len > MS_CAN_MAX_DLC || (f->flags & MS_CAN_FLAG_ERROR) ||
+        f->id > ((f->flags & MS_CAN_FLAG_EXTENDED) ? EXT_ID_MAX : STD_ID_MAX))
+        return MS_HAL_EINVAL;
+    if (rd(&dev->regs->ESR) & MS_BXCAN_ESR_BOFF) {
+        dev->err.tx_dropped++;
+        return MS_HAL_EBUSOFF;
+    }
+    const uint64_t now = now_or_zero(dev);
+    ms_hal_status st = MS_HAL_OK;
+    tx_lock(dev);
+    const bool queue_empty = dev->txq == NULL || dev->txq_tail == dev->txq_head;
+    const int m = queue_empty ? free_mailbox(dev) : -1;
+    if (m >= 0) {
+        mailbox_write(dev, (unsigned)m, f, now);
+    } else if (dev->txq != NULL &&
+               (uint16_t)((dev->txq_head + 1u) % dev->txq_cap) != dev->txq_tail) {
+        ms_can_frame *q = &dev->txq[dev->txq_head];
+        *q = *f;
+        q->timestamp_us = now;   /* enqueue time, for the TX timeout */
+        dev->txq_head = (uint16_t)((dev->txq_head + 1u) % dev->txq_cap);
+        /* A mailbox may have freed between the check and now with its
+         * interrupt already served: move on what fits. */
+        txq_drain(dev);
+    } else {
+        st = MS_HAL_EBUSY;
+    }
+    tx_unlock(dev);
+    if (st == MS_HAL_OK)
+        dev->err.tx_frames++;
+    else
+        dev->err.tx_dropped++;
+    return st;
 }
 
 ms_hal_status ms_bxcan_recv(ms_bxcan *dev, ms_can_frame *f)
@@ -351,6 +417,8 @@ void ms_bxcan_isr_tx(ms_bxcan *dev)
     }
     if (ack)
         wr(&r->TSR, ack);   /* RQCPx is write-1-to-clear and clears TXOK/ALST/TERR with it */
+    if (dev->txq != NULL)
+        txq_drain(dev);
 }
 
 void ms_bxcan_isr_sce(ms_bxcan *dev)
@@ -375,15 +443,16 @@ void ms_bxcan_isr_sce(ms_bxcan *dev)
     wr(&r->MSR, MS_BXCAN_MSR_ERRI);       /* write 1 to clear the SCE interrupt */
 }
 
-void ms_bxcan_poll(ms_bxcan *dev)
+static void tx_timeouts(ms_bxcan *dev)
 {
-    ms_bxcan_isr_rx0(dev);
-    ms_bxcan_isr_tx(dev);
-    ms_bxcan_isr_sce(dev);
-    if (dev->cfg.tx_timeout_us == 0u)
-        return;
     const uint64_t now = now_or_zero(dev);
     ms_bxcan_regs *r = dev->regs;
+    /* Stale queued frames first: they are older than any later one. */
+    while (dev->txq != NULL && dev->txq_tail != dev->txq_head &&
+           now - dev->txq[dev->txq_tail].timestamp_us > dev->cfg.tx_timeout_us) {
+        dev->txq_tail = (uint16_t)((dev->txq_tail + 1u) % dev->txq_cap);
+        dev->err.tx_timeout++;
+    }
     const uint32_t tsr = rd(&r->TSR);
     uint32_t abort = 0;
     for (uint32_t m = 0; m < 3u; ++m) {
@@ -396,6 +465,18 @@ void ms_bxcan_poll(ms_bxcan *dev)
     }
     if (abort)
         wr(&r->TSR, abort);
+}
+
+void ms_bxcan_poll(ms_bxcan *dev)
+{
+    /* Under the lock: the interrupt bodies below must not nest with themselves. */
+    tx_lock(dev);
+    ms_bxcan_isr_rx0(dev);
+    ms_bxcan_isr_tx(dev);
+    ms_bxcan_isr_sce(dev);
+    if (dev->cfg.tx_timeout_us != 0u)
+        tx_timeouts(dev);
+    tx_unlock(dev);
 }
 
 /* ---------------------------------------------------------------- HAL ops */

@@ -148,6 +148,11 @@ typedef struct {
     void *clock_ctx;
     /* Optional sleep for ms_bxcan_hal_ops.sleep_until_us (NULL: not supported). */
     ms_hal_status (*sleep_until_us)(void *ctx, uint64_t t_us);
+    /* Critical section around the software TX queue against the TX interrupt
+     * (e.g. save PRIMASK + cpsid i / restore).  Needed only with enable_irqs
+     * and a TX queue; ctx is clock_ctx. */
+    void (*irq_lock)(void *ctx);
+    void (*irq_unlock)(void *ctx);
 } ms_bxcan_config;
 
 /* Driver statistics beyond ms_hal_errors. */
@@ -167,7 +172,10 @@ typedef struct {
     volatile uint16_t rx_head;    /* written by the RX ISR only */
     volatile uint16_t rx_tail;    /* written by can_recv only */
     uint32_t esr_flags;           /* last seen EWGF|EPVF|BOFF, for transition counting */
-    uint64_t tx_queued_us[3];     /* when each mailbox was filled */
+    uint64_t tx_queued_us[3];     /* when each mailbox's frame was handed to send */
+    ms_can_frame *txq;            /* optional software TX queue (caller memory), txq_cap entries */
+    uint16_t txq_cap;
+    uint16_t txq_head, txq_tail;  /* changed under irq_lock or in the TX ISR */
     ms_hal_errors err;
     ms_bxcan_stats stats;
 } ms_bxcan;
@@ -178,8 +186,16 @@ typedef struct {
 ms_hal_status ms_bxcan_init(ms_bxcan *dev, ms_bxcan_regs *regs, const ms_bxcan_config *cfg,
                             ms_can_frame *rx_ring, uint16_t rx_cap);
 
-/* Queue one frame in a free mailbox: EBUSY when all three are pending,
- * EBUSOFF when the controller is bus-off, EINVAL for a bad frame. */
+/* Give the driver a software TX queue behind the three mailboxes (cap >= 2,
+ * holds cap - 1 frames): send then queues when the mailboxes are busy and the
+ * TX interrupt (or poll) moves queued frames on in order.  EINVAL when
+ * interrupts are enabled without irq_lock/irq_unlock.  Call before traffic. */
+ms_hal_status ms_bxcan_set_tx_queue(ms_bxcan *dev, ms_can_frame *queue, uint16_t cap);
+
+/* Hand one frame to the controller: a free mailbox, else the TX queue (in
+ * order: never ahead of queued frames).  EBUSY when mailboxes and queue are
+ * full, EBUSOFF when the controller is bus-off, EINVAL for a bad frame.
+ * Call from one context (thread mode), not from an interrupt handler. */
 ms_hal_status ms_bxcan_send(ms_bxcan *dev, const ms_can_frame *frame);
 
 /* Take the oldest received frame from the ring, or MS_HAL_EMPTY. */
@@ -195,15 +211,17 @@ ms_hal_status ms_bxcan_get_errors(ms_bxcan *dev, ms_hal_errors *out);
 /* RX FIFO 0 interrupt body: move every pending frame into the ring. */
 void ms_bxcan_isr_rx0(ms_bxcan *dev);
 
-/* TX interrupt body: acknowledge completed mailboxes and count their outcome. */
+/* TX interrupt body: acknowledge completed mailboxes, count their outcome,
+ * move queued frames into the free mailboxes. */
 void ms_bxcan_isr_tx(ms_bxcan *dev);
 
 /* Status-change/error interrupt body: count error-warning/passive/bus-off
  * transitions and bus errors, refresh TEC/REC. */
 void ms_bxcan_isr_sce(ms_bxcan *dev);
 
-/* Everything the three ISRs do, plus aborting mailboxes older than
- * tx_timeout_us; call once per period (also with interrupts enabled). */
+/* Everything the three ISRs do, plus dropping queued frames and aborting
+ * mailboxes older than tx_timeout_us; call once per period from thread mode
+ * (also with interrupts enabled). */
 void ms_bxcan_poll(ms_bxcan *dev);
 
 /* ms_hal_ops over a ms_bxcan (ctx = the ms_bxcan*): now_us and sleep_until_us

@@ -28,7 +28,7 @@ ECU_LDFLAGS := -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Ltargets/
 ECU_CORE_SRCS := core/ms_fixed.c core/ms_config.c core/ms_steer.c \
                  core/ms_e2e.c core/ms_proto.c core/ms_node.c
 ECU_RT_SRCS   := targets/ecu/ecu_startup.c targets/ecu/ecu_libc.c targets/ecu/ecu_tick.c
-ECU_PROD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_board.c targets/ecu/ecu_main.c \
+ECU_PROD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_board.c targets/ecu/ecu_main.c targets/ecu/ecu_app.c \
                  hal/bxcan/ms_bxcan.c $(ECU_CORE_SRCS)
 ECU_GOLD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_semihost.c targets/ecu/ecu_golden_main.c \
                  tests/golden/golden_steer.c tests/golden/golden_codec.c $(ECU_CORE_SRCS)
@@ -107,6 +107,15 @@ $(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o: hal/bxcan/ms_bxcan.c
 $(BUILD)/tests/ecu/test_bxcan: $(call obj,tests/ecu/test_bxcan.c tests/ecu/bxcan_model.c) \
                                $(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o
 	$(LINK)
+
+# The production period loop over the driver on the register model, against a
+# reference node (targets/ecu/ecu_app.c is board-independent C).
+TESTS += $(BUILD)/tests/ecu/test_ecu_app
+TESTS_M32 += $(BUILD)/tests/ecu/test_ecu_app
+$(BUILD)/tests/ecu/test_ecu_app: $(call obj,tests/ecu/test_ecu_app.c tests/ecu/bxcan_model.c \
+                                 targets/ecu/ecu_app.c) $(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o $(LIBCORE)
+	$(LINK)
+$(BUILD)/obj/tests/ecu/test_ecu_app.o: CFLAGS += -Itargets/ecu
 
 # Cross-build, image checks and QEMU golden-vector runs (SKIPPED without the tools).
 TEST_SCRIPTS += tests/ecu/ecu_qemu_test.sh

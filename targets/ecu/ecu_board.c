@@ -17,6 +17,25 @@
 
 static ms_bxcan can1;
 static ms_can_frame can1_rx_ring[ECU_CAN_RX_RING];
+static ms_can_frame can1_tx_queue[ECU_CAN_TX_QUEUE];
+
+/* Critical section of the TX queue: PRIMASK saved and restored, so interrupts
+ * stay off if the caller had them off.  Not re-entrant (one saved word): the
+ * driver never nests it (tests/ecu/test_bxcan.c checks). */
+static uint32_t saved_primask;
+static void board_irq_lock(void *ctx)
+{
+    (void)ctx;
+    uint32_t pm;
+    __asm volatile("mrs %0, primask\n\tcpsid i" : "=r"(pm) : : "memory");
+    saved_primask = pm;
+}
+static void board_irq_unlock(void *ctx)
+{
+    (void)ctx;
+    const uint32_t pm = saved_primask;
+    __asm volatile("msr primask, %0" : : "r"(pm) : "memory");
+}
 
 static ms_hal_status board_now_us(void *ctx, uint64_t *out_us)
 {
@@ -57,11 +76,15 @@ ms_hal_status ecu_board_init(ms_hal *hal, uint32_t tx_timeout_us)
         .now_us = board_now_us,
         .clock_ctx = 0,
         .sleep_until_us = board_sleep_until_us,
+        .irq_lock = board_irq_lock,
+        .irq_unlock = board_irq_unlock,
     };
-    const ms_hal_status st = ms_bxcan_init(&can1, (ms_bxcan_regs *)(uintptr_t)ECU_CAN1_BASE, &cfg,
+    ms_hal_status st = ms_bxcan_init(&can1, (ms_bxcan_regs *)(uintptr_t)ECU_CAN1_BASE, &cfg,
                                            can1_rx_ring, ECU_CAN_RX_RING);
     hal->ops = &ms_bxcan_hal_ops;
     hal->ctx = &can1;
+    if (st == MS_HAL_OK)
+        st = ms_bxcan_set_tx_queue(&can1, can1_tx_queue, ECU_CAN_TX_QUEUE);
     if (st == MS_HAL_OK) {
         ecu_irq_enable(ECU_IRQ_CAN1_TX);
         ecu_irq_enable(ECU_IRQ_CAN1_RX0);

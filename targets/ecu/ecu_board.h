@@ -25,6 +25,7 @@
 #define ECU_CAN_BITRATE 500000u
 #define ECU_CAN_SAMPLE_POINT_PERMILLE 875u
 #define ECU_CAN_RX_RING 32u       /* frames buffered between two steps */
+#define ECU_CAN_TX_QUEUE 16u      /* a period's frames (MS_NODE_MAX_TX = 8) behind 3 mailboxes */
 
 /* Peripheral addresses of STM32F405/407 (RM0090 2.3). */
 #define ECU_CAN1_BASE 0x40006400u

@@ -1,18 +1,19 @@
-/* ecu_main.c - the production ECU image: one steering-node step per SysTick period.
+/* ecu_main.c - the production ECU image: one steering-node period per SysTick period.
  *
- * Per period: service the CAN controller (TX timeouts, error state), hand every
- * received frame to the node with its receive time, run exactly one
- * ms_node_step() (E2E checks happened in ms_node_rx, the core's supervision
- * drives the safe state), send the frames it produced, and report TX
- * failures, bus errors and missed periods back to the node so they appear in
- * its status frame.  Integer only; no malloc, no semihosting, no stdio.
+ * The SysTick handler only counts periods; this loop sleeps until the count
+ * changes, services the CAN controller (TX timeouts, error state) and runs
+ * ecu_app_period(): received frames into the node (E2E checks, decoding),
+ * exactly one ms_node_step() (one ms_steer_step()), the produced frames out.
+ * A step that overruns its period is reported to the node (status frame).
+ * Integer only; no malloc, no semihosting, no stdio.
  */
 #include <stdint.h>
 
+#include "bxcan/ms_bxcan.h"
+#include "ecu_app.h"
 #include "ecu_board.h"
 #include "ecu_cm.h"
 #include "ecu_tick.h"
-#include "bxcan/ms_bxcan.h"
 #include "ms_config.h"
 #include "ms_hal.h"
 #include "ms_node.h"
@@ -20,50 +21,12 @@
 #include "ms_steer.h"
 
 /* Caller-owned state of the node (about 1 KiB): static, not on the stack. */
-static ms_node node;
-
-static void run(const ms_hal *hal, bool can_ok)
-{
-    uint32_t seen = ecu_tick_count();
-    uint32_t bus_events = 0;
-    for (;;) {
-        while (ecu_tick_count() == seen)
-            ecu_wfi();
-        const uint32_t now_tick = ecu_tick_count();
-        if (now_tick - seen > 1u)
-            ms_node_note_overrun(&node);   /* the last step overran its period */
-        seen = now_tick;
-        const uint32_t now_us = (uint32_t)ecu_tick_now_us();
-
-        if (can_ok) {
-            ms_bxcan_poll(ecu_board_can());
-            ms_can_frame f;
-            /* Bounded: at most the ring's content of this period. */
-            for (unsigned i = 0; i < ECU_CAN_RX_RING && ms_hal_can_recv(hal, &f) == MS_HAL_OK; ++i)
-                (void)ms_node_rx(&node, &f, (uint32_t)f.timestamp_us);
-        }
-
-        ms_can_frame out[MS_NODE_MAX_TX];
-        const size_t n = ms_node_step(&node, now_us, out);
-        for (size_t i = 0; i < n; ++i) {
-            if (!can_ok || ms_hal_can_send(hal, &out[i]) != MS_HAL_OK)
-                ms_node_note_tx_failure(&node);
-        }
-
-        ms_hal_errors e;
-        if (can_ok && ms_hal_can_get_errors(hal, &e) == MS_HAL_OK) {
-            const uint32_t events = e.error_passive + e.bus_off + e.tx_timeout;
-            if (events != bus_events)
-                ms_node_note_bus_error(&node);
-            bus_events = events;
-        }
-    }
-}
+static ecu_app app;
 
 int main(void)
 {
     const ms_steer_params *par = &ms_steer_params_default;
-    if (ms_node_init(&node, &ms_cfg_original, par, &ms_node_cfg_default) != MS_NODE_OK)
+    if (ecu_app_init(&app, &ms_cfg_original, par, &ms_node_cfg_default) != MS_NODE_OK)
         return 1;   /* the built-in configuration is checked by the host tests */
     if (!ecu_tick_start(ECU_CORE_HZ, par->step_us))
         return 2;
@@ -75,8 +38,19 @@ int main(void)
         (void)ms_hal_can_set_filters(&hal, rx_ids, 2);
     }
     ecu_enable_irqs();
-    /* Without CAN the node still steps: no demand arrives, the core's
-     * supervision holds the safe state, and TX failures are counted. */
-    run(&hal, can_ok);
-    return 0;
+
+    uint32_t seen = ecu_tick_count();
+    for (;;) {
+        while (ecu_tick_count() == seen)
+            ecu_wfi();
+        const uint32_t now_tick = ecu_tick_count();
+        const uint32_t elapsed = now_tick - seen;
+        seen = now_tick;
+        if (can_ok)
+            ms_bxcan_poll(ecu_board_can());
+        /* Without CAN the node still steps: no demand arrives, the core's
+         * supervision holds the safe state, and TX failures are counted. */
+        (void)ecu_app_period(&app, can_ok ? &hal : NULL, (uint32_t)ecu_tick_now_us(), elapsed,
+                             ECU_CAN_RX_RING);
+    }
 }

@@ -445,6 +445,97 @@ static void test_tx_timeout_abort(void)
     MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
 }
 
+static int lock_depth, lock_calls, lock_errors;
+static void test_lock(void *ctx)
+{
+    (void)ctx;
+    if (lock_depth++ != 0)
+        lock_errors++;   /* never nested */
+    lock_calls++;
+}
+static void test_unlock(void *ctx)
+{
+    (void)ctx;
+    if (--lock_depth != 0)
+        lock_errors++;
+}
+
+static void test_tx_queue_order(void)
+{
+    ms_bxcan_config c = base_cfg();
+    static ms_can_frame q[8];
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    MS_CHECK_EQ_INT(ms_bxcan_set_tx_queue(&dev, q, 8), MS_HAL_EINVAL);   /* irqs without a lock */
+    c.irq_lock = test_lock;
+    c.irq_unlock = test_unlock;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    MS_CHECK_EQ_INT(ms_bxcan_set_tx_queue(&dev, q, 1), MS_HAL_EINVAL);
+    MS_CHECK_EQ_INT(ms_bxcan_set_tx_queue(&dev, q, 8), MS_HAL_OK);
+    lock_calls = lock_errors = 0;
+    /* 3 mailboxes + 7 queue slots accept 10 frames; the 11th is refused. */
+    for (uint32_t i = 0; i < 10u; ++i) {
+        const ms_can_frame f = mkframe(0x400u + i, 0, 8, (uint8_t)i);
+        MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_OK);
+    }
+    const ms_can_frame extra = mkframe(0x4FF, 0, 1, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &extra), MS_HAL_EBUSY);
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 3);
+    /* The bus completes one mailbox at a time, in an order unlike the mailbox
+     * numbers; each TX interrupt moves the oldest queued frame on. */
+    const unsigned order[3] = { 2, 0, 1 };
+    for (unsigned round = 0; round < 6u; ++round) {
+        for (unsigned k = 0; k < 3u; ++k) {
+            bxcan_model_tx_complete(order[k], true);
+            service_irqs();
+        }
+    }
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 10);
+    for (unsigned i = 0; i < g_bxcan_model.n_sent && i < 10u; ++i) {
+        MS_CHECK_MSG(g_bxcan_model.sent[i].id == 0x400u + i, "request %u has id 0x%x", i,
+                     (unsigned)g_bxcan_model.sent[i].id);
+        MS_CHECK_EQ_INT(g_bxcan_model.sent[i].data[0], (uint8_t)i);
+    }
+    MS_CHECK_EQ_INT(dev.stats.tx_completed, 10);
+    MS_CHECK(lock_calls >= 10);
+    MS_CHECK_EQ_INT(lock_errors, 0);
+    MS_CHECK_EQ_INT(lock_depth, 0);
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.tx_frames, 10);
+    MS_CHECK_EQ_INT(e.tx_dropped, 1);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
+static void test_tx_queue_timeout(void)
+{
+    ms_bxcan_config c = base_cfg();
+    static ms_can_frame q[8];
+    c.irq_lock = test_lock;
+    c.irq_unlock = test_unlock;
+    c.tx_timeout_us = 10000u;
+    MS_CHECK_EQ_INT(start(&c), MS_HAL_OK);
+    MS_CHECK_EQ_INT(ms_bxcan_set_tx_queue(&dev, q, 8), MS_HAL_OK);
+    for (uint32_t i = 0; i < 5u; ++i) {
+        const ms_can_frame f = mkframe(0x500u + i, 0, 2, (uint8_t)i);
+        MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_OK);
+    }
+    clock_us += 10001u;   /* the bus was blocked for a whole period */
+    ms_bxcan_poll(&dev);
+    ms_bxcan_poll(&dev);  /* acknowledges the aborts; must not refill with stale frames */
+    ms_hal_errors e;
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.tx_timeout, 5);   /* 3 mailboxes aborted + 2 queued frames dropped */
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 3);
+    MS_CHECK_EQ_INT(g_bxcan_model.aborted[0] + g_bxcan_model.aborted[1] + g_bxcan_model.aborted[2], 3);
+    /* A fresh frame goes straight out again. */
+    const ms_can_frame f = mkframe(0x50F, 0, 2, 0);
+    MS_CHECK_EQ_INT(ms_bxcan_send(&dev, &f), MS_HAL_OK);
+    MS_CHECK_EQ_INT(g_bxcan_model.n_sent, 4);
+    MS_CHECK_EQ_INT(g_bxcan_model.sent[3].id, 0x50F);
+    MS_CHECK_EQ_INT(lock_errors, 0);
+    MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
+}
+
 static void test_hal_ops_table(void)
 {
     const ms_bxcan_config c = base_cfg();
@@ -481,6 +572,8 @@ int main(void)
     MS_RUN(test_filters);
     MS_RUN(test_error_states);
     MS_RUN(test_tx_timeout_abort);
+    MS_RUN(test_tx_queue_order);
+    MS_RUN(test_tx_queue_timeout);
     MS_RUN(test_hal_ops_table);
     return ms_test_finish();
 }
