@@ -425,6 +425,107 @@ static void test_bicycle_steady_state(void)
     MS_CHECK_NEAR(ss.understeer_gradient_rad_per_mps2, wf / cf - wr / cr, 1e-9);
 }
 
+/* Static loads: force and moment equilibrium for an asymmetric 4-axle vehicle
+ * (statically indeterminate: the compliance solution), the lever rule for 2 axles. */
+static void test_static_distribution(void)
+{
+    ms_vehicle_params p = ms_vehicle_ref8x8;
+    const double x[4] = { 2.9, 1.1, -0.7, -2.2 }, k[4] = { 1.2e5, 2.0e5, 1.5e5, 3.0e5 };
+    for (int a = 0; a < 4; a++) {
+        p.axle[a].x_m = (ms_real)x[a];
+        p.axle[a].spring_rate_n_per_m = (ms_real)k[a];
+    }
+    p.axle[3].unsprung_mass_kg = 2000;
+    ms_vehicle v;
+    ms_vehicle_error e;
+    ms_vehicle_init_opts ic = { 0.005, 2.0, 0, 0, 0 };
+    MS_CHECK(ms_vehicle_init(&v, &p, &ic, &e) == MS_VEH_OK);
+    double f = 0, mx = 0, w = 0;
+    for (int a = 0; a < 4; a++) {
+        double fa = ms_vehicle_static_fz(&v, 2u * (unsigned)a) + ms_vehicle_static_fz(&v, 2u * (unsigned)a + 1u);
+        MS_CHECK(fa > 0);
+        MS_CHECK_NEAR(ms_vehicle_static_fz(&v, 2u * (unsigned)a), ms_vehicle_static_fz(&v, 2u * (unsigned)a + 1u), 1e-9);
+        f += fa;
+        mx += fa * x[a];
+    }
+    w = p.mass_kg * G0;
+    MS_CHECK_NEAR(f, w, 1e-6 * w);
+    MS_CHECK_NEAR(mx, 0.0, 1e-6 * w);   /* the CoG is the origin */
+    /* the stiffer rear axle carries more than a rigid-lever share would suggest */
+    MS_CHECK(ms_vehicle_static_fz(&v, 6) > ms_vehicle_static_fz(&v, 4));
+
+    ms_vehicle_params q = ms_vehicle_ref8x8;
+    q.n_axles = 2;
+    q.axle[0].x_m = 1.5;
+    q.axle[1] = q.axle[3];
+    q.axle[1].x_m = -2.5;
+    q.axle[0].roll_stiffness_share = q.axle[1].roll_stiffness_share = 0.5;
+    q.axle[0].drive_share = q.axle[1].drive_share = 0.5;
+    MS_CHECK(ms_vehicle_init(&v, &q, &ic, &e) == MS_VEH_OK);
+    double front = 2.0 * ms_vehicle_static_fz(&v, 0);
+    MS_CHECK_NEAR(front, q.mass_kg * G0 * 2.5 / 4.0, 1e-6 * w);   /* lever rule */
+}
+
+/* Accelerating moves load to the rear axles, braking to the front. */
+static void test_longitudinal_transfer(void)
+{
+    ms_vehicle v;
+    ms_vehicle_error e;
+    ms_vehicle_init_opts ic = { 0.005, 5.0, 0, 0, 0 };
+    MS_CHECK(ms_vehicle_init(&v, &ms_vehicle_ref8x8, &ic, &e) == MS_VEH_OK);
+    ms_real steer[8] = { 0 };
+    ms_vehicle_out o;
+    for (int k = 0; k < 100; k++)
+        MS_CHECK(ms_vehicle_step(&v, steer, 10.0, &o, &e) == MS_VEH_OK);
+    MS_CHECK(o.throttle > 0.5 && o.lon_acc_mps2 > 0.5);
+    MS_CHECK(o.fz_n[6] > o.fz_n[0] + 1000.0);
+    for (int k = 0; k < 200; k++)
+        MS_CHECK(ms_vehicle_step(&v, steer, 1.0, &o, &e) == MS_VEH_OK);
+    MS_CHECK(o.brake > 0.5 && o.lon_acc_mps2 < -0.5);
+    MS_CHECK(o.fz_n[0] > o.fz_n[6] + 1000.0);
+    double sum = 0;
+    for (int i = 0; i < 8; i++)
+        sum += o.fz_n[i];
+    MS_CHECK_NEAR(sum, ms_vehicle_ref8x8.mass_kg * G0, 1e-6 * sum);
+}
+
+/* Lateral relaxation: after a steer step the tire slip builds up over the
+ * relaxation length: 63 % of the kinematic slip after travelling sigma (the
+ * body has barely moved by then); without relaxation (PTY1 = 0) at once. */
+static void test_relaxation_length(void)
+{
+    for (int relax = 1; relax >= 0; relax--) {
+        ms_vehicle_params p = symmetric_tire_vehicle();
+        if (!relax)
+            p.tire.pty1 = 0;
+        ms_vehicle v;
+        ms_vehicle_error e;
+        const double speed = 20.0, dt = 0.0005, delta = 0.5 * D2R;
+        ms_vehicle_init_opts ic = { (ms_real)dt, (ms_real)speed, 0, 0, 0 };
+        MS_CHECK(ms_vehicle_init(&v, &p, &ic, &e) == MS_VEH_OK);
+        ms_real steer[8] = { 0 };
+        ms_vehicle_out o;
+        MS_CHECK(ms_vehicle_step(&v, steer, (ms_real)speed, &o, &e) == MS_VEH_OK);
+        double sigma = ms_tire_relaxation_length(&p.tire, o.fz_n[0]);
+        steer[0] = steer[1] = (ms_real)delta;
+        double s = 0.0;
+        int n = 0;
+        while (s < (relax ? sigma : 0.02) && n < 100000) {
+            MS_CHECK(ms_vehicle_step(&v, steer, (ms_real)speed, &o, &e) == MS_VEH_OK);
+            s += speed * dt;
+            n++;
+        }
+        double frac = -(double)o.slip_rad[0] / delta;   /* the kinematic slip of a left steer is -delta */
+        if (relax) {
+            MS_CHECK_MSG(sigma > 0.2 && sigma < 1.0, "sigma %.3f m", sigma);
+            MS_CHECK_MSG(fabs(frac - (1.0 - exp(-1.0))) < 0.03, "slip fraction after sigma = %.3f m: %.4f", sigma,
+                         frac);
+        } else {
+            MS_CHECK_MSG(frac > 0.97, "without relaxation: fraction %.4f after 2 cm", frac);
+        }
+    }
+}
+
 int main(void)
 {
     MS_RUN(test_straight_line);
@@ -437,5 +538,8 @@ int main(void)
     MS_RUN(test_out_of_range_errors);
     MS_RUN(test_liftoff);
     MS_RUN(test_bicycle_steady_state);
+    MS_RUN(test_static_distribution);
+    MS_RUN(test_longitudinal_transfer);
+    MS_RUN(test_relaxation_length);
     return ms_test_finish();
 }
