@@ -66,6 +66,8 @@ typedef struct {
 /* What was injected (printed as inj_* lines). */
 typedef struct {
     uint32_t sent, dropped, corrupted, repeated, skipped, delayed, silent;
+    uint32_t gap_pending;         /* 1 while the last frame was dropped or corrupted: the
+                                     receiver sees that gap only with the next frame */
 } inj_counts;
 
 #define PEND_MAX 512
@@ -232,6 +234,7 @@ static bool fault_frame(plant *p, int s, ms_can_frame *f, uint16_t data_id, doub
         else if (u < (acc += fl->skip_share)) kind = F_SKIP;
     }
     p->last_faulted[s] = kind != F_NONE;
+    ic->gap_pending = kind == F_DROP || kind == F_CRC;
     switch (kind) {
     case F_DROP:
         /* The counter value is consumed: the receiver sees a gap of one. */
@@ -692,6 +695,7 @@ int main(int argc, char **argv)
         printf("inj_%s_skipped=%lu\n", sname[s], (unsigned long)c->skipped);
         printf("inj_%s_delayed=%lu\n", sname[s], (unsigned long)c->delayed);
         printf("inj_%s_silent=%lu\n", sname[s], (unsigned long)c->silent);
+        printf("inj_%s_gap_pending=%lu\n", sname[s], (unsigned long)c->gap_pending);
     }
     if (p.sock >= 0) {
         /* Frames still held back by a delay are sent, so the receiver sees them all. */

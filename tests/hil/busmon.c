@@ -72,7 +72,8 @@ static int open_raw(const char *ifname)
     /* A large receive buffer: the monitor must not lose frames in bursts
      * (lockstep runs as fast as the bus allows). */
     int rcv = 8 * 1024 * 1024;
-    (void)setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
+    if (setsockopt(s, SOL_SOCKET, SO_RCVBUFFORCE, &rcv, sizeof rcv) != 0)  /* root: beyond rmem_max */
+        (void)setsockopt(s, SOL_SOCKET, SO_RCVBUF, &rcv, sizeof rcv);
     if (bind(s, (struct sockaddr *)&a, sizeof a) < 0) { close(s); return -1; }
     return s;
 }

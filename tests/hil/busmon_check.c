@@ -104,9 +104,12 @@ static void status_frame(busmon *m, const ms_can_frame *f)
     bool was_safe = m->status_seen && m->last_state == MS_NODE_SAFE;
     if (safe && !was_safe) {
         m->st.safe_entries++;
-        m->st.cycles_to_safe_last = m->status_since_demand;
-        if (m->status_since_demand > m->st.cycles_to_safe_max)
-            m->st.cycles_to_safe_max = m->status_since_demand;
+        /* Only an entry after some valid demand measures a reaction to silence. */
+        if (m->demand_seen) {
+            m->st.cycles_to_safe_last = m->status_since_demand;
+            if (m->status_since_demand > m->st.cycles_to_safe_max)
+                m->st.cycles_to_safe_max = m->status_since_demand;
+        }
     }
     if (!safe && was_safe) m->st.safe_exits++;
     m->last_state = s.state;
@@ -125,7 +128,7 @@ void busmon_frame(busmon *m, const ms_can_frame *f)
         ms_msg_demand d;
         m->st.demand++;
         if (!crc_ok(idx, f)) m->st.demand_bad_crc++;
-        else m->status_since_demand = 0;
+        else { m->status_since_demand = 0; m->demand_seen = true; }
         if (ms_proto_decode_demand(f, &d) != MS_PROTO_OK) m->st.demand_bad_decode++;
     } else if (idx == MS_MSG_SPEED) {
         ms_msg_speed sp;

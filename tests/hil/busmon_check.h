@@ -29,7 +29,8 @@ typedef struct {
     uint32_t status, status_bad_decode, status_bad_crc;
     uint32_t heartbeat, heartbeat_bad_decode;
     uint32_t safe_entries, safe_exits;
-    uint32_t cycles_to_safe_max;      /* max over safe entries of status frames since the last valid demand */
+    uint32_t cycles_to_safe_max;      /* max over safe entries (after a first valid demand) of
+                                         status frames since the last valid demand */
     uint32_t cycles_to_safe_last;
     double max_limit_ratio;           /* max |angle| / mech limit over all wheel frames */
     double max_slew_ratio;            /* max |delta| / (slew * step) */
@@ -45,6 +46,7 @@ typedef struct {
     bool status_seen;
     uint8_t last_state;
     uint32_t status_since_demand;
+    bool demand_seen;                 /* a demand with a valid CRC was seen */
     busmon_stats st;
     char first_violation[256];
 } busmon;

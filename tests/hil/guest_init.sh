@@ -31,7 +31,9 @@ mount -t 9p -o trans=virtio,version=9p2000.L,msize=262144,access=any,cache=none 
 mount -t proc proc /mnt/proc || fail "mount proc in the chroot"
 mount -t sysfs sys /mnt/sys || fail "mount sysfs in the chroot"
 mount -t devtmpfs dev /mnt/dev || fail "mount devtmpfs in the chroot"
-mount -t tmpfs tmp /mnt/dev/shm 2>/dev/null
+mkdir -p /mnt/dev/shm && mount -t tmpfs -o size=256m tmp /mnt/dev/shm || fail "tmpfs on /dev/shm"
+# Monitors keep up with lockstep bursts only with large receive buffers.
+echo 16777216 > /proc/sys/net/core/rmem_max
 [ -f "/mnt$run/cmd.sh" ] || fail "no $run/cmd.sh on the host"
 
 stty -F /dev/ttyS1 raw -echo

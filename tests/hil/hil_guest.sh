@@ -64,11 +64,17 @@ wait_bound() { # previous count; waits up to 10 s for a new socket on the interf
 }
 
 # Scenario capture: candump -L and the monitor around one steerd run.
+# candump writes to a local tmpfs: in the guest $T is on 9p, too slow to keep
+# up with a lockstep run (the socket would overflow and frames go missing).
+FAST=$T
+if mkdir -p "/dev/shm/ms-hil.$$" 2> /dev/null; then FAST=/dev/shm/ms-hil.$$; fi
+trap '[ "$FAST" != "$T" ] && rm -rf "$FAST"' EXIT
 cap_start() { # tag [busmon args]
   local tag=$1; shift
   local n0
+  cap_tag=$tag
   n0=$(rx_entries)
-  candump -L -r 8388608 "$IF" > "$T/$tag.candump" 2> /dev/null &
+  candump -L -r 8388608 "$IF" > "$FAST/$tag.candump" 2> /dev/null &
   cd_pid=$!
   "$MON" --if "$IF" "$@" > "$T/$tag.mon" 2>&1 &
   mon_pid=$!
@@ -78,6 +84,7 @@ cap_stop() {
   sleep 0.2
   kill -INT "$mon_pid" 2> /dev/null; wait "$mon_pid"; mon_rc=$?
   kill -INT "$cd_pid" 2> /dev/null; wait "$cd_pid" 2> /dev/null
+  [ "$FAST" = "$T" ] || mv "$FAST/$cap_tag.candump" "$T/$cap_tag.candump"
 }
 steerd_start() { # tag args...
   local tag=$1; shift
@@ -147,14 +154,15 @@ check hil_turn_lockstep_equals_local "reports differ: $(diff "$T/turn.local.repo
 # angle's 2^-22 rad bus resolution (<= 1.2e-7 rad of rounding per wheel).  The
 # radius scales with the angles: 7.3 m * 1.2e-7 / 0.47 rad ~ 0.002 mm, slip
 # moves by the same 1.2e-7 rad = 7e-6 deg; tolerances 0.01 mm and 0.0001 deg
-# (one last printed digit) cover that with margin.  Printed equal is reported.
+# (one unit of the last printed digit: a true difference of 1e-5 deg can still
+# flip a rounded last digit) cover that.  Printed equal is reported as such.
 r_sim=$(kv "$T/turn.sim" radius_mm); r_can=$(kv "$T/turn.plant" radius_mm)
 s_sim=$(kv "$T/turn.sim" max_slip_deg); s_can=$(kv "$T/turn.plant" max_slip_deg)
 if [ -n "$r_sim" ] && [ "$r_sim" = "$r_can" ] && [ "$s_sim" = "$s_can" ]; then
   echo "hil: turn radius_mm=$r_can max_slip_deg=$s_can: equal to steersim to the last printed digit"
 fi
 check hil_turn_matches_steersim "steersim radius_mm=$r_sim max_slip_deg=$s_sim, over CAN $r_can $s_can" \
-  eval 'near "$r_sim" "$r_can" 0.01 && near "$s_sim" "$s_can" 0.0001'
+  eval 'near "$r_sim" "$r_can" 0.0101 && near "$s_sim" "$s_can" 0.000101'
 check hil_turn_bus_monitor "$(mon_why turn)" \
   eval 'mon_ok turn && [ "$(kv "$T/turn.mon" busmon_wheel)" = $((4 * calls)) ] && [ "$(kv "$T/turn.mon" busmon_status)" = "$calls" ]'
 
@@ -212,13 +220,15 @@ for s in demand speed; do
   # A dropped or corrupted frame consumes a counter value: the next clean
   # frame shows a gap of one (E2E OK_SOME_LOST).  A repeat is REPEATED; a skip
   # by 5 (> max_delta 2) is WRONG_SEQUENCE.
-  want_lost=$((inj_drop + inj_crc))
+  # The last frame's gap is only seen with a next frame (gap_pending).
+  want_lost=$((inj_drop + inj_crc - $(kv "$P" inj_${s}_gap_pending)))
   why="$why; $s injected drop=$inj_drop crc=$inj_crc repeat=$inj_rep skip=$inj_skip, steerd counted wrong_crc=$got_crc repeated=$got_rep wrong_sequence=$got_seq lost_frames=$got_lost"
   if ! [ "$inj_drop" -gt 0 ] || ! [ "$inj_crc" -gt 0 ] || ! [ "$inj_rep" -gt 0 ] || ! [ "$inj_skip" -gt 0 ] ||
      [ "$got_crc" != "$inj_crc" ] || [ "$got_rep" != "$inj_rep" ] || [ "$got_seq" != "$inj_skip" ] ||
      [ "$got_lost" != "$want_lost" ]; then ok=0; fi
 done
-check hil_faults_lockstep_counted "$why" test $ok = 1 -a "$prc" = 0
+# exit 3: the shortened turn is not steady (figures printed with --allow-unsteady)
+check hil_faults_lockstep_counted "$why" eval '[ $ok = 1 ] && { [ "$prc" = 0 ] || [ "$prc" = 3 ]; }'
 check hil_faults_bus_monitor "$(mon_why faults)" mon_ok faults
 
 # ---------------------------------------------------------------------------
@@ -237,8 +247,11 @@ entries=$(kv "$M" busmon_safe_entries); exits=$(kv "$M" busmon_safe_exits); cyc=
 stale=$(kv "$T/rt.steerd" demand_stale_events)
 check hil_silence_safe_state "busmon safe_entries=$entries cycles_to_safe_max=$cyc (allowed <= $MAX_SAFE_CYCLES) plant rc=$prc $(tail -n 1 "$T/rt.plant.err")" \
   eval '[ "${entries:-0}" -ge 2 ] && [ "${cyc:-99}" -le $MAX_SAFE_CYCLES ] && [ "${cyc:-0}" -ge $((TIMEOUT_MS / PERIOD_MS)) ]'
-check hil_silence_recovery "busmon safe_exits=$exits of $entries entries, final node state (plant) $(kv "$T/rt.plant" plant_final_state)" \
-  eval '[ "${exits:-0}" -ge 2 ] && [ "$exits" = "$entries" ] && [ "$(kv "$T/rt.plant" plant_final_state)" = 1 ]'
+# Seen by the plant while it ran (the monitor also sees the final silence after it ends):
+# every safe entry (start-up, silence, delay) left again, the node active at the end.
+pe=$(kv "$T/rt.plant" plant_safe_entries); px=$(kv "$T/rt.plant" plant_safe_exits)
+check hil_silence_recovery "plant saw safe_entries=$pe safe_exits=$px, final node state $(kv "$T/rt.plant" plant_final_state) (1 = active)" \
+  eval '[ "${px:-0}" -ge 2 ] && [ "$px" = "$pe" ] && [ "$(kv "$T/rt.plant" plant_final_state)" = 1 ]'
 check hil_delay_detected "steerd demand_stale_events=$stale (want >= 2: the silence and the delay); plant delayed $(kv "$T/rt.plant" inj_demand_delayed) frames" \
   eval '[ "${stale:-0}" -ge 2 ] && [ "$(kv "$T/rt.plant" inj_demand_delayed)" -gt 0 ] && [ "$(kv "$T/rt.plant" inj_demand_silent)" -gt 0 ]'
 check hil_realtime_bus_monitor "$(mon_why rt)" mon_ok rt
