@@ -403,6 +403,12 @@ ms_cfg_error ms_turn_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesi
         cfg->axle[a].track_mm = (int32_t)lround((double)vp->axle[a].track_m * 1000.0);
         cfg->axle[a].steered = true;
         cfg->axle[a].low_speed_only = 2u * a >= n;   /* the rear half fades out at speed */
+        if (n != ms_cfg_original.n_axles) {
+            /* another axle count: the reference's per-axle stops do not map onto
+             * these axles; every wheel gets the reference's largest stop */
+            for (unsigned s = 0; s < MS_WHEELS_PER_AXLE; s++)
+                cfg->axle[a].wheel[s] = ms_cfg_original.axle[0].wheel[s];
+        }
     }
     ms_config_from_thesis_mdeg(cfg, thesis_mdeg);
     for (unsigned a = 0; a < n; a++)

@@ -288,6 +288,48 @@ static void test_early_stop_equivalence(void)
     }
 }
 
+/* 2 to 6 axles: a generic vehicle of each size turns steadily, to the left,
+ * with the curb point outside the CoG path. */
+static void test_axle_counts(void)
+{
+    for (unsigned n = 2; n <= MS_MAX_AXLES; n++) {
+        ms_vehicle_params p = ms_vehicle_ref8x8;
+        p.n_axles = (uint8_t)n;
+        int32_t mdeg[2 * MS_MAX_AXLES];
+        double span = 4.8, gap = span / (double)(n - 1);   /* first to last axle 4.8 m */
+        for (unsigned a = 0; a < n; a++) {
+            p.axle[a] = ms_vehicle_ref8x8.axle[0];
+            p.axle[a].x_m = (ms_real)(span / 2.0 - gap * (double)a);
+            p.axle[a].roll_stiffness_share = (ms_real)(1.0 / n);
+            p.axle[a].drive_share = (ms_real)(1.0 / n);
+            /* Ackermann maxima about a centre 8 m to the left of the CoG (thesis signs: front negative) */
+            double x = (double)p.axle[a].x_m, h = 0.5 * (double)p.axle[a].track_m;
+            double in = atan(x / (8.0 - h)) * 57.29577951308232, out = atan(x / (8.0 + h)) * 57.29577951308232;
+            mdeg[a] = -(int32_t)lround(in * 1000.0);
+            mdeg[n + a] = -(int32_t)lround(out * 1000.0);
+        }
+        p.yaw_inertia_kgm2 = (ms_real)(p.mass_kg * (span * span + 8.0) / 12.0);
+        if (n % 2 == 1) {   /* an axle at the CoG does not steer */
+            mdeg[n / 2] = 0;
+            mdeg[n + n / 2] = 0;
+        }
+        ms_turn_opts o;
+        ms_turn_opts_default(&o);
+        o.speed_mps = 3.0 / 3.6;   /* walking pace: little slip needed for the centripetal force */
+        ms_turn_result r;
+        ms_turn_status st = ms_turn_run_local(&p, &o, mdeg, NULL, &r);
+        MS_CHECK_MSG(st == MS_TURN_OK, "%u axles: %s (%s)", n, ms_turn_status_name(st), r.field ? r.field : "?");
+        MS_CHECK_MSG(r.steady, "%u axles: not steady 0x%x", n, r.not_steady);
+        MS_CHECK(r.left_turn);
+        MS_CHECK(r.radius_mm > r.radius_cog_mm);
+        /* Ackermann maxima: the CoG runs on the 8 m circle and slips stay small (the
+         * tire's conicity/ply-steer offsets account for most of what is left) */
+        MS_CHECK_MSG(fabs(r.radius_cog_mm - 8000.0) < 40.0, "%u axles: CoG radius %.1f mm", n, r.radius_cog_mm);
+        MS_CHECK_MSG(r.max_slip_deg < 0.5, "%u axles: max slip %.3f deg", n, r.max_slip_deg);
+        printf("# %u axles: CoG radius %.1f mm, curb %.1f mm, max slip %.3f deg\n", n, r.radius_cog_mm, r.radius_mm, r.max_slip_deg);
+    }
+}
+
 int main(void)
 {
     MS_RUN(test_three_point_exact_circle);
@@ -299,5 +341,6 @@ int main(void)
     MS_RUN(test_provider_and_period);
     MS_RUN(test_radius_sensitivity);
     MS_RUN(test_early_stop_equivalence);
+    MS_RUN(test_axle_counts);
     return ms_test_finish();
 }
