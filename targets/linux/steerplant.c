@@ -618,6 +618,7 @@ int main(int argc, char **argv)
         }
     }
     p.t0_us = mono_us() + 20000u;  /* a little head start for the first frame */
+    uint64_t wall0 = mono_us();
 
     int rc;
     if (is_turn) {
@@ -672,9 +673,13 @@ int main(int argc, char **argv)
     }
     if (p.err_rc) fprintf(stderr, "steerplant: %s\n", p.err);
 
+    double wall_s = (double)(mono_us() - wall0) / 1e6;
     static const char *const mode_name[] = { "lockstep", "realtime", "local" };
     printf("plant_mode=%s\n", mode_name[p.mode]);
     printf("plant_provider_calls=%lu\n", (unsigned long)p.provider_calls);
+    /* Wall time of the maneuver (model + bus round trips); a figure for make bench. */
+    printf("plant_wall_s=%.3f\n", wall_s);
+    printf("plant_steps_per_s=%.0f\n", wall_s > 0 ? p.provider_calls / wall_s : 0.0);
     printf("plant_answers=%lu\n", (unsigned long)p.answers);
     printf("plant_missed_answers=%lu\n", (unsigned long)p.missed_answers);
     printf("plant_answer_mismatch=%lu\n", (unsigned long)p.answer_mismatch);

@@ -26,3 +26,7 @@ $(BUILD)/tests/hil/test_busmon: $(call obj,tests/hil/test_busmon.c tests/hil/bus
 HIL_NEEDS := $(HIL_BINS) $(BUILD)/steerplant $(BUILD)/steersim $(BUILD)/steerd
 hil: $(HIL_NEEDS)
 	@MS_TESTS= MS_TESTS_M32= MS_TEST_SCRIPTS=tests/hil/test_hil.sh tests/run_tests.sh
+
+# make bench: wake-up latency at 1 kHz (native), and on vcan in the guest
+# (emulated timing, labelled hil_guest_tcg_*), lockstep throughput, steerd RSS.
+BENCHES += tests/hil/bench_hil.sh
