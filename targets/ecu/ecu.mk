@@ -7,6 +7,7 @@
 #   ecu_stm32f407.elf the M4F production objects linked for the real STM32F407 map
 #   golden_m3.elf     golden-vector harness (semihosting), run under QEMU mps2-an385
 #   golden_m4f.elf    the same for mps2-an386 (FPU enabled in Reset_Handler)
+#   golden_m0.elf     the same for ARMv6-M: Cortex-M0 of QEMU's microbit
 # then checks every image (tests/ecu/check_image.sh: no soft-float helper, no
 # malloc family, no stdio; production images: no semihosting; M4F: no FP
 # instruction) and prints flash/RAM use.  Linking uses -nostdlib + libgcc: no newlib.
@@ -22,6 +23,9 @@ ECU_FLAGS_m4f := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 # steering path): -mgeneral-regs-only makes any FP use a compile error while the
 # objects keep the hard-float ABI, so they link with an integrator's FPU code.
 ECU_CC_ONLY_m4f := -mgeneral-regs-only
+# ARMv6-M (Cortex-M0 of QEMU's microbit, 16 MHz): golden harness only.
+ECU_FLAGS_m0  := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+ECU_CC_ONLY_m0 := -DECU_GOLDEN_CORE_HZ=16000000u
 ECU_LDFLAGS := -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Ltargets/ecu
 
 # The steering path: the integer core, the frame codec + E2E, the node logic.
@@ -45,6 +49,7 @@ $(ECU_BUILD)/$(1)/obj/%.o: %.c
 endef
 $(eval $(call ECU_CPU_RULES,m3))
 $(eval $(call ECU_CPU_RULES,m4f))
+$(eval $(call ECU_CPU_RULES,m0))
 
 # $(1) cpu, $(2) linker script; objects and archives from the prerequisites.
 ECU_LINK = @mkdir -p $(@D) && $(ECU_CC) $(ECU_FLAGS_$(1)) $(ECU_LDFLAGS) -T $(2) \
@@ -61,6 +66,8 @@ $(ECU_BUILD)/golden_m3.elf: $(call ecu_obj,m3,$(ECU_GOLD_SRCS)) targets/ecu/mem_
 	$(call ECU_LINK,m3,mem_mps2_an385.ld)
 $(ECU_BUILD)/golden_m4f.elf: $(call ecu_obj,m4f,$(ECU_GOLD_SRCS)) targets/ecu/mem_mps2_an386.ld $(ECU_LDS_DEPS)
 	$(call ECU_LINK,m4f,mem_mps2_an386.ld)
+$(ECU_BUILD)/golden_m0.elf: $(call ecu_obj,m0,$(ECU_GOLD_SRCS)) targets/ecu/mem_microbit.ld $(ECU_LDS_DEPS)
+	$(call ECU_LINK,m0,mem_microbit.ld)
 
 # Emulated instruction counts (tests/ecu/ecu_bench.sh runs them under qemu -icount).
 $(ECU_BUILD)/bench_m3.elf: $(call ecu_obj,m3,$(ECU_BENCH_SRCS)) targets/ecu/mem_mps2_an385.ld $(ECU_LDS_DEPS)
@@ -71,7 +78,8 @@ $(ECU_BUILD)/bench_m4f.elf: $(call ecu_obj,m4f,$(ECU_BENCH_SRCS)) targets/ecu/me
 ECU_PROD_IMAGES := $(ECU_BUILD)/ecu_m3.elf $(ECU_BUILD)/ecu_m4f.elf $(ECU_BUILD)/ecu_stm32f407.elf
 # The harness needs the golden emitters of the core and the codec.
 ECU_GOLD_READY := $(and $(wildcard tests/golden/golden_steer.c),$(wildcard tests/golden/golden_codec.c))
-ECU_GOLD_IMAGES := $(if $(ECU_GOLD_READY),$(ECU_BUILD)/golden_m3.elf $(ECU_BUILD)/golden_m4f.elf)
+ECU_GOLD_IMAGES := $(if $(ECU_GOLD_READY),$(ECU_BUILD)/golden_m3.elf $(ECU_BUILD)/golden_m4f.elf \
+                                           $(ECU_BUILD)/golden_m0.elf)
 ECU_BENCH_IMAGES := $(ECU_BUILD)/bench_m3.elf $(ECU_BUILD)/bench_m4f.elf
 
 .PHONY: ecu-check-tools ecu-images ecu-golden ecu-bench-images

@@ -115,7 +115,7 @@ static void check_tick(void)
                                      now < ((uint64_t)ticks + 2u) * 1000u,
           u32_dec((uint32_t)now));
     /* Reload values the 24-bit counter cannot hold must be refused. */
-    check("systick_range", !ecu_tick_start(ECU_GOLDEN_CORE_HZ, 1000000u) &&
+    check("systick_range", !ecu_tick_start(ECU_GOLDEN_CORE_HZ, 2000000u) &&
                                !ecu_tick_start(12345678u, 1000u), NULL);
 }
 

@@ -3,8 +3,8 @@
 # tests/run_tests.sh; output protocol PASS/FAIL/SKIPPED, one line per check):
 #   1. `make ecu`: cross-build every image, image checks (check_image.sh), sizes;
 #   2. the image check itself rejects soft-float, malloc and (M4F) FP instructions;
-#   3. golden_m3.elf under qemu-system-arm -M mps2-an385 and golden_m4f.elf under
-#      mps2-an386: each emitter section must equal the committed host output byte
+#   3. golden_m3.elf under qemu-system-arm -M mps2-an385, golden_m4f.elf under
+#      mps2-an386 and golden_m0.elf (ARMv6-M) under microbit: each emitter section must equal the committed host output byte
 #      for byte, every self-check of the harness must pass, exit status 0.
 # Needs arm-none-eabi-gcc and qemu-system-arm (.ci/run installs both); SKIPPED otherwise.
 set -u
@@ -105,9 +105,11 @@ if [ ! -f tests/golden/golden_steer.c ] || [ ! -f tests/golden/golden_codec.c ];
   exit 0
 fi
 
-run_image() { # cpu machine qemu-cpu
+run_image() { # cpu machine [qemu-cpu]
   cpu=$1; out="$tmp/out_$cpu.txt"; : > "$out"
-  timeout "$QEMU_TIMEOUT" qemu-system-arm -M "$2" -cpu "$3" -nographic -monitor none -serial none \
+  cpuopt=""; [ -n "${3:-}" ] && cpuopt="-cpu $3"
+  # shellcheck disable=SC2086
+  timeout "$QEMU_TIMEOUT" qemu-system-arm -M "$2" $cpuopt -nographic -monitor none -serial none \
     -chardev file,id=semi,path="$out" -semihosting-config enable=on,target=native,chardev=semi \
     -kernel "build/ecu/golden_$cpu.elf" > "$tmp/qemu_$cpu.log" 2>&1
   rc=$?
@@ -147,3 +149,4 @@ run_image() { # cpu machine qemu-cpu
 }
 run_image m3 mps2-an385 cortex-m3
 run_image m4f mps2-an386 cortex-m4
+run_image m0 microbit     # the machine fixes its CPU (Cortex-M0)
