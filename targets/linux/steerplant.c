@@ -187,7 +187,7 @@ static int emit(plant *p, const ms_can_frame *f, uint64_t due_us)
 {
     if (p->mode == MODE_REALTIME && due_us > 0) {
         if (p->n_pend >= PEND_MAX) {
-            snprintf(p->err, sizeof p->err, "delay queue full (%u frames): use a shorter --delay-ms", PEND_MAX);
+            snprintf(p->err, sizeof p->err, "delay queue full (%d frames): use a shorter --delay-ms", PEND_MAX);
             return -1;
         }
         p->pend[p->n_pend++] = (pending_frame){ .f = *f, .due_us = due_us };

@@ -90,13 +90,13 @@ static uint64_t raw_of(const dbc_sig *s, const uint8_t *d)
     if (s->intel) {
         for (unsigned i = 0; i < s->len; i++) {
             unsigned b = s->start + i;
-            v |= (uint64_t)((d[b / 8] >> (b % 8)) & 1u) << i;
+            v |= (uint64_t)(((unsigned)d[b / 8] >> (b % 8)) & 1u) << i;
         }
     } else {
         /* Motorola: start is the MSB; walk towards the LSB in the sawtooth order. */
         unsigned b = s->start;
         for (unsigned i = 0; i < s->len; i++) {
-            v = (v << 1) | ((d[b / 8] >> (b % 8)) & 1u);
+            v = (v << 1) | (((unsigned)d[b / 8] >> (b % 8)) & 1u);
             b = (b % 8 == 0) ? b + 15 : b - 1;
         }
     }
