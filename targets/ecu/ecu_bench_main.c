@@ -6,7 +6,8 @@
  * This is an instruction count of the emulated code, not a cycle count: QEMU
  * models neither pipeline, flash wait states nor bus contention.
  *
- * Prints "ecu_<what>_insns_<cpu>=<n>" lines through semihosting and exits 0.
+ * Prints "ecu_<what>_insns_<cpu>=<n>" lines through semihosting, and the peak
+ * main-stack use of everything run (painted stack, high-water mark), exits 0.
  */
 #include <stdint.h>
 
@@ -28,13 +29,38 @@
 static ms_steer core;
 static ms_node node;
 
-static void put_kv(const char *key, uint32_t v)
+extern uint32_t _sstack[], _estack[];
+#define STACK_PAINT 0xC0FFEE11u
+
+/* Fill the unused part of the main stack (below the current SP, minus a
+ * margin for this function) with a pattern; stack_peak() finds how deep the
+ * calls since then reached. */
+static void stack_paint(void)
+{
+    uint32_t sp;
+    __asm volatile("mov %0, sp" : "=r"(sp));
+    const uintptr_t words = (sp - 64u - (uintptr_t)_sstack) / 4u;
+    for (uintptr_t i = 0; i < words; ++i)
+        ((volatile uint32_t *)_sstack)[i] = STACK_PAINT;
+}
+
+static uint32_t stack_peak(void)
+{
+    const uintptr_t words = ((uintptr_t)_estack - (uintptr_t)_sstack) / 4u;
+    uintptr_t i = 0;
+    while (i < words && ((volatile uint32_t *)_sstack)[i] == STACK_PAINT)
+        ++i;
+    return (uint32_t)((words - i) * 4u);
+}
+
+static void put_kv(const char *key, const char *unit, uint32_t v)
 {
     char buf[96];
     unsigned i = 0;
     for (const char *p = "ecu_"; *p; ++p) buf[i++] = *p;
-    for (const char *p = key; *p && i < 60u; ++p) buf[i++] = *p;
-    for (const char *p = "_insns_" ECU_BENCH_CPU "="; *p; ++p) buf[i++] = *p;
+    for (const char *p = key; *p && i < 40u; ++p) buf[i++] = *p;
+    for (const char *p = unit; *p && i < 60u; ++p) buf[i++] = *p;
+    for (const char *p = "_" ECU_BENCH_CPU "="; *p; ++p) buf[i++] = *p;
     char dig[11];
     unsigned n = 0;
     do {
@@ -76,6 +102,7 @@ static ms_q29_t demand_at(uint32_t k)
 
 int main(void)
 {
+    stack_paint();
     const ms_steer_params *par = &ms_steer_params_default;
     if (ms_steer_init(&core, &ms_cfg_original, par) != MS_STEER_OK ||
         ms_node_init(&node, &ms_cfg_original, par, &ms_node_cfg_default) != MS_NODE_OK) {
@@ -143,8 +170,10 @@ int main(void)
     ECU_SYST_CSR = 0u;
 
     const uint32_t ov_per_call = overhead * NS_PER_SYSTICK_COUNT / N_CALLS;
-    put_kv("steer_step", steer * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
-    put_kv("node_period", node_counts * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
+    put_kv("steer_step", "_insns", steer * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
+    put_kv("node_period", "_insns", node_counts * NS_PER_SYSTICK_COUNT / N_CALLS - ov_per_call);
+    /* Includes main's own frame and the frames prepared above (all static). */
+    put_kv("stack_peak", "_bytes", stack_peak());
     const ms_node_counters *cnt = ms_node_counts(&node);
     /* The node must really have been active (frames accepted), or the figure is meaningless. */
     if (cnt->demand_used < N_CALLS - 1u || cnt->speed_used < N_CALLS - 1u) {
