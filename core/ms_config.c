@@ -113,18 +113,20 @@ const char *ms_config_error_name(ms_cfg_error code)
 #define DEG_S_Q16(mdeg_per_s) ((ms_q16_t)((MS_Q29_MDEG(mdeg_per_s) + 4096) / 8192))
 #define REF_WHEEL(mech_mdeg) { MS_Q29_MDEG(mech_mdeg), DEG_S_Q16(40000) }
 #define REF_AXLE(x, inner_mdeg, outer_mdeg, mech_mdeg, lso) \
-    { (x), 2400, true, (lso), MS_Q29_MDEG(inner_mdeg), MS_Q29_MDEG(outer_mdeg), \
+    { (x), 2302, true, (lso), MS_Q29_MDEG(inner_mdeg), MS_Q29_MDEG(outer_mdeg), \
       { REF_WHEEL(mech_mdeg), REF_WHEEL(mech_mdeg) } }
 
-/* METHOD.md 1.1 in ISO signs (the thesis's front axles are negative for a
+/* Geometry: the calibrated reference 8x8 (core/ms_vehicle_ref.c, rounded to
+ * the mm; tests/model/test_refgeom.c keeps the two equal).
+ * METHOD.md 1.1 in ISO signs (the thesis's front axles are negative for a
  * left turn; here they are positive and the counter-steering rear negative). */
 const ms_steer_cfg ms_cfg_original = {
     4,
     {
-        REF_AXLE(+2500, 27000, 23000, 32000, false),
-        REF_AXLE(+950, 13700, 8390, 18000, false),
-        REF_AXLE(-950, -13700, -8390, 18000, true),
-        REF_AXLE(-2500, -27000, -23000, 32000, true),
+        REF_AXLE(+2599, 27000, 23000, 32000, false),
+        REF_AXLE(+988, 13700, 8390, 18000, false),
+        REF_AXLE(-988, -13700, -8390, 18000, true),
+        REF_AXLE(-2599, -27000, -23000, 32000, true),
     },
 };
 

@@ -19,12 +19,12 @@ static void test_original_config(void)
     MS_CHECK_EQ_INT(ms_config_validate(c, &r), MS_CFG_OK);
     MS_CHECK_EQ_INT(r.code, MS_CFG_OK);
     MS_CHECK_EQ_INT(c->n_axles, 4);
-    const int32_t x[4] = { 2500, 950, -950, -2500 };
+    const int32_t x[4] = { 2599, 988, -988, -2599 };  /* calibrated reference 8x8 */
     /* METHOD.md 1.1 converted to ISO 8855: fronts positive in a left turn. */
     const double in[4] = { 27, 13.7, -13.7, -27 }, out[4] = { 23, 8.39, -8.39, -23 };
     for (int a = 0; a < 4; a++) {
         MS_CHECK_EQ_INT(c->axle[a].x_mm, x[a]);
-        MS_CHECK_EQ_INT(c->axle[a].track_mm, 2400);
+        MS_CHECK_EQ_INT(c->axle[a].track_mm, 2302);
         MS_CHECK(c->axle[a].steered);
         MS_CHECK_EQ_INT(c->axle[a].low_speed_only, a >= 2);
         MS_CHECK_NEAR(deg(c->axle[a].max_inner_rad), in[a], 1e-6);
