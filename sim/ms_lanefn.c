@@ -111,9 +111,9 @@ bool ms_lane_params_in_gene_range(const ms_lane_params *p, ms_lane_check *why)
  * the thesis's 3.25 s: our course starts 42 m ahead of the CoG, and the
  * vehicle is ours. */
 const ms_lane_params ms_lane_params_example = {
-    2.953, 2.661, 3.583, 3.226, 2.716, 4.890, 4.004, 5.320
+    2.930, 2.634, 3.603, 3.228, 2.727, 4.911, 4.044, 5.326
 };
 
 const ms_lane_params ms_lane_params_example_single = {
-    2.933, 2.670, 3.662, 3.254, 0.0, 0.0, 0.0, 0.0
+    2.907, 2.674, 3.824, 3.316, 0.0, 0.0, 0.0, 0.0
 };

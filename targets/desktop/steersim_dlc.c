@@ -49,7 +49,7 @@ static void usage(FILE *f, const char *cmd)
             "1 run failed, 2 usage error.\n",
             cmd, single ? "Single lane change (METHOD.md 5, first half of eq. 5.1)" : "NATO double lane change (METHOD.md 5)",
             single ? " (first bracket)" : "", single ? "a1,b1,c1,d1" : "a1,b1,c1,d1,a2,b2,c2,d2",
-            single ? "2.933,2.67,3.662,3.254" : "2.953,2.661,3.583,3.226,2.716,4.89,4.004,5.32");
+            single ? "2.907,2.674,3.824,3.316" : "2.93,2.634,3.603,3.228,2.727,4.911,4.044,5.326");
 }
 
 /* Parse a comma-separated list of exactly n numbers; 0 or -1. */
