@@ -198,10 +198,13 @@ ms_hal_status ms_bxcan_init(ms_bxcan *dev, ms_bxcan_regs *regs, const ms_bxcan_c
     if (cfg->silent)
         btr |= MS_BXCAN_BTR_SILM;
     wr(&regs->BTR, btr);
+    /* No LECIE: with no other node acknowledging, every retransmission is a
+     * bus error, and an interrupt per attempt (about one per 0.25 ms at
+     * 500 kbit/s) would only burn CPU; ms_bxcan_poll reads LEC each period. */
     wr(&regs->IER, cfg->enable_irqs
                        ? (MS_BXCAN_IER_TMEIE | MS_BXCAN_IER_FMPIE0 | MS_BXCAN_IER_FOVIE0 |
                           MS_BXCAN_IER_EWGIE | MS_BXCAN_IER_EPVIE | MS_BXCAN_IER_BOFIE |
-                          MS_BXCAN_IER_LECIE | MS_BXCAN_IER_ERRIE)
+                          MS_BXCAN_IER_ERRIE)
                        : 0u);
     filters_write(dev, NULL, 0);
     /* Arm last-error-code detection: software writes 7, hardware overwrites. */

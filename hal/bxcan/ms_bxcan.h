@@ -216,7 +216,9 @@ void ms_bxcan_isr_rx0(ms_bxcan *dev);
 void ms_bxcan_isr_tx(ms_bxcan *dev);
 
 /* Status-change/error interrupt body: count error-warning/passive/bus-off
- * transitions and bus errors, refresh TEC/REC. */
+ * transitions and bus errors, refresh TEC/REC.  The bus-error interrupt
+ * (LECIE) is not enabled: bus errors are counted when this runs (SCE
+ * interrupt or poll), at most one per run. */
 void ms_bxcan_isr_sce(ms_bxcan *dev);
 
 /* Everything the three ISRs do, plus dropping queued frames and aborting

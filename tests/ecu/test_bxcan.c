@@ -163,6 +163,7 @@ static void test_init_registers(void)
     const uint32_t want_ier = MS_BXCAN_IER_TMEIE | MS_BXCAN_IER_FMPIE0 | MS_BXCAN_IER_EWGIE |
                               MS_BXCAN_IER_EPVIE | MS_BXCAN_IER_BOFIE | MS_BXCAN_IER_ERRIE;
     MS_CHECK_EQ_INT(r->IER & want_ier, want_ier);
+    MS_CHECK_EQ_INT(r->IER & MS_BXCAN_IER_LECIE, 0);
     MS_CHECK_EQ_INT(r->FMR & MS_BXCAN_FMR_FINIT, 0);
     MS_CHECK_EQ_INT(r->FA1R, 1);   /* one accept-all bank */
     MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
@@ -410,15 +411,18 @@ static void test_error_states(void)
     MS_CHECK_EQ_INT(e.bus_off, 2);
     MS_CHECK_EQ_INT(e.error_passive, 2);
 
-    /* A bus error: counted once, LEC re-armed to 7. */
+    /* A bus error: counted once, LEC re-armed to 7; a second poll counts nothing. */
     bxcan_model_set_errors(0, 0);
     ms_bxcan_poll(&dev);
     bxcan_model_set_lec(3);                  /* acknowledgment error */
-    MS_CHECK(bxcan_model_irq_sce());
-    service_irqs();
+    MS_CHECK(!bxcan_model_irq_sce());        /* no interrupt per bus error (no LECIE) */
+    ms_bxcan_poll(&dev);                     /* counted by the periodic poll */
     MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
     MS_CHECK_EQ_INT(e.error_frames, 1);
     MS_CHECK_EQ_INT((g_bxcan_model.regs.ESR & MS_BXCAN_ESR_LEC) >> MS_BXCAN_ESR_LEC_SHIFT, 7);
+    ms_bxcan_poll(&dev);
+    MS_CHECK_EQ_INT(ms_bxcan_get_errors(&dev, &e), MS_HAL_OK);
+    MS_CHECK_EQ_INT(e.error_frames, 1);
     MS_CHECK_EQ_INT(g_bxcan_model.violations, 0);
 }
 
