@@ -1008,6 +1008,9 @@ static int calib_report(app *a, const ms_ga *ga, const char *dir)
                fig[i] - ms_calib_target[i]);
     }
     for (unsigned i = 0; i < MS_CALIB_FIGURES; i++)
+        printf("builtin_%s=%.6g\nbuiltin_residual_%s=%.6g\n", ms_calib_figure_name(i), figc[i],
+               ms_calib_figure_name(i), figc[i] - ms_calib_target[i]);
+    for (unsigned i = 0; i < MS_CALIB_FIGURES; i++)
         printf("%-16s %12.4f %12.4f %12.4f %12.4f\n", ms_calib_figure_name(i), ms_calib_target[i], fig[i],
                fig[i] - ms_calib_target[i], figc[i]);
     char path[1100];
@@ -1215,6 +1218,10 @@ static int cmd_sweep(int argc, char **argv)
 {
     common_opts c;
     common_defaults(&c);
+    /* every bias runs to the generation limit or the stall: a J >= 0 stop would end the
+     * low-b1 runs early and make the points of the trade-off incomparable */
+    c.set.use_avg_target = false;
+    c.set.use_best_target = false;
     double b1s[SWEEP_MAX];
     int nb = 0;
     unsigned long long dlc_gens = 0;
@@ -1233,7 +1240,8 @@ static int cmd_sweep(int argc, char **argv)
                    "change: with --dlc-gens 0 (default) by the hand-picked lane-change function of\n"
                    "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
                    "(--dlc-b1 S: its fixed b1, default 3.25 s).\n"
-                   "--resume is not supported here.\n%s",
+                   "Every run goes to the generation limit or the stall (the J targets are off unless\n"
+                   "given). --resume is not supported here.\n%s",
                    common_help);
             return 0;
         } else if (!strcmp(o, "--b1")) {
