@@ -892,6 +892,7 @@ static int cmd_dlc(int argc, char **argv)
     c.set.best_target = 0.0;
     int32_t mdeg[8];
     double b1 = MS_LANE_B1_FIXED_S;
+    int body_basis = 0;
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -908,12 +909,24 @@ static int cmd_dlc(int argc, char **argv)
                    "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
                    "  --config original|FILE  maximum angles from METHOD.md 1.1 or a steeropt best.cfg\n"
                    "  --b1 S               the fixed first-peak time (default 3.25 s, the thesis's); the\n"
-                   "                       construction rules of d1, b2, d2 are relative to it\n%s",
+                   "                       construction rules of d1, b2, d2 are relative to it\n"
+                   "  --lane-basis NAME    track (METHOD.md, default) or body: B of the lane widths is the\n"
+                   "                       track or the body width (docs/maneuvers.md: on the track basis\n"
+                   "                       the built-in 8x8's body overhangs the lanes, no run is clean)\n%s",
                    common_help);
             return 0;
         } else if (!strcmp(o, "--b1")) {
             if (parse_f(o, v, 0.5, 10.0, &b1))
                 return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--lane-basis")) {
+            if (v && !strcmp(v, "track"))
+                body_basis = 0;
+            else if (v && !strcmp(v, "body"))
+                body_basis = 1;
+            else
+                return bad_value(o, v, "track, body");
             c.ga_flags_given = 1;
             i++;
         } else if (!strcmp(o, "--angles")) {
@@ -954,11 +967,14 @@ static int cmd_dlc(int argc, char **argv)
             return 1;
         if ((s = ms_ckpt_extra(&h, "b1")))
             b1 = strtod(s, NULL);
+        if ((s = ms_ckpt_extra(&h, "lane_basis")))
+            body_basis = !strcmp(s, "body");
     }
     dlc_app da;
     ms_dlc_opts o;
     ms_dlc_opts_default(&o);
     o.stop_after_course = true; /* the cost is complete once every corner has left the course */
+    o.lane_basis = body_basis ? MS_DLC_BASIS_BODY : MS_DLC_BASIS_TRACK;
     if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg, b1)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
@@ -974,6 +990,7 @@ static int cmd_dlc(int argc, char **argv)
               mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0, mdeg[5] / 1000.0, mdeg[6] / 1000.0,
               mdeg[7] / 1000.0);
     add_extra(&a, "b1", "%.17g", b1);
+    add_extra(&a, "lane_basis", "%s", body_basis ? "body" : "track");
     return run_ga(&a, &c, "build/steeropt-dlc");
 }
 
@@ -1224,8 +1241,9 @@ static int cmd_sweep(int argc, char **argv)
     c.set.use_best_target = false;
     double b1s[SWEEP_MAX];
     int nb = 0;
-    unsigned long long dlc_gens = 0;
+    unsigned long long dlc_gens = 0, n_seeds = 1;
     double dlc_b1 = MS_LANE_B1_FIXED_S;
+    int dlc_body = 0;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         const int r = parse_common(argc, argv, &i, &c);
@@ -1234,12 +1252,13 @@ static int cmd_sweep(int argc, char **argv)
         if (r == 0)
             continue;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: steeropt sweep [--b1 LIST] [--dlc-gens N] [options]\n"
+            printf("usage: steeropt sweep [--b1 LIST] [--seeds K] [--dlc-gens N] [options]\n"
                    "Run the turning optimisation once per radius bias b1 (default 0.3,0.4,...,0.8) and show\n"
-                   "the radius/slip trade-off; then test every optimised configuration in the double lane\n"
+                   "the radius/slip trade-off (--seeds K: K runs per bias, seeds seed..seed+K-1, the best\n"
+                   "kept); then test every optimised configuration in the double lane\n"
                    "change: with --dlc-gens 0 (default) by the hand-picked lane-change function of\n"
                    "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
-                   "(--dlc-b1 S: its fixed b1, default 3.25 s).\n"
+                   "(--dlc-b1 S: its fixed b1, default 3.25 s; --lane-basis track|body as in dlc).\n"
                    "Every run goes to the generation limit or the stall (the J targets are off unless\n"
                    "given). --resume is not supported here.\n%s",
                    common_help);
@@ -1256,6 +1275,18 @@ static int cmd_sweep(int argc, char **argv)
             }
             if (nb == 0)
                 return bad_value(o, v, "comma-separated biases in [0, 1]");
+            i++;
+        } else if (!strcmp(o, "--seeds")) {
+            if (parse_u(o, v, 1, 100, &n_seeds))
+                return USAGE_ERR;
+            i++;
+        } else if (!strcmp(o, "--lane-basis")) {
+            if (v && !strcmp(v, "track"))
+                dlc_body = 0;
+            else if (v && !strcmp(v, "body"))
+                dlc_body = 1;
+            else
+                return bad_value(o, v, "track, body");
             i++;
         } else if (!strcmp(o, "--dlc-b1")) {
             if (parse_f(o, v, 0.5, 10.0, &dlc_b1))
@@ -1308,14 +1339,34 @@ static int cmd_sweep(int argc, char **argv)
             rc = USAGE_ERR;
             break;
         }
-        ms_ga_eval e;
-        uint32_t gens;
-        uint64_t evals;
-        ms_ga_termination term;
-        if (run_quiet(&c.set, &p, &pool, genes[b], &e, &gens, &evals, &term)) {
-            rc = 1;
-            break;
+        ms_ga_eval e = {-INFINITY, INFINITY};
+        uint32_t gens = 0;
+        uint64_t evals = 0;
+        ms_ga_termination term = MS_GA_RUNNING;
+        /* several seeds per bias, keep the best: one GA run of P 20 can stop in a local
+         * optimum (run 4 of the thesis did), which would bend the trade-off curve */
+        for (unsigned long long k = 0; k < n_seeds && rc == 0; k++) {
+            ms_ga_settings sk = c.set;
+            sk.seed = c.set.seed + k;
+            double gk[8];
+            ms_ga_eval ek;
+            uint32_t gk_gens;
+            uint64_t ek_evals;
+            ms_ga_termination tk;
+            if (run_quiet(&sk, &p, &pool, gk, &ek, &gk_gens, &ek_evals, &tk)) {
+                rc = 1;
+                break;
+            }
+            evals += ek_evals;
+            if (k == 0 || ek.fitness > e.fitness) {
+                e = ek;
+                memcpy(genes[b], gk, sizeof gk);
+                gens = gk_gens;
+                term = tk;
+            }
         }
+        if (rc)
+            break;
         ms_turn_result tr;
         if (ms_prob_turn_simulate(&t, genes[b], NULL, &tr) != MS_TURN_OK) {
             rc = 1;
@@ -1329,6 +1380,7 @@ static int cmd_sweep(int argc, char **argv)
         ms_prob_turn_mdeg(genes[b], mdeg);
         ms_dlc_opts dop;
         ms_dlc_opts_default(&dop);
+        dop.lane_basis = dlc_body ? MS_DLC_BASIS_BODY : MS_DLC_BASIS_TRACK;
         ms_dlc_result dr;
         if (dlc_gens == 0) {
             const ms_dlc_status ds = ms_dlc_run_local(g_vehicle, &dop, &ms_lane_params_example, mdeg, NULL, &dr);
@@ -1362,9 +1414,9 @@ static int cmd_sweep(int argc, char **argv)
             passed[b] = de.fitness >= 0.0;
         }
         if (!c.quiet)
-            fprintf(stderr, "b1=%.2f: radius %.1f mm, max slip %.3f deg, J %.4f (%u generations, %s), "
-                            "lane change cost %.1f mm\n",
-                    b1s[b], rad[b], slip[b], J[b], gens, ms_ga_termination_name(term), cost[b]);
+            fprintf(stderr, "b1=%.2f: radius %.1f mm, max slip %.3f deg, J %.4f (best run: %u generations, %s; "
+                            "%" PRIu64 " evaluations), lane change cost %.1f mm\n",
+                    b1s[b], rad[b], slip[b], J[b], gens, ms_ga_termination_name(term), evals, cost[b]);
     }
     ms_ga_pool_stop(&pool);
     if (rc)
@@ -1373,6 +1425,7 @@ static int cmd_sweep(int argc, char **argv)
            c.set.pop, ms_ga_selection_name(c.set.selection), ms_ga_pairing_name(c.set.pairing),
            ms_ga_mating_name(c.set.mating), ms_ga_mutation_name(c.set.mutation), c.set.seed, threads,
            now_s() - t0);
+    printf("seeds_per_bias=%llu\nlane_basis=%s\n", n_seeds, dlc_body ? "body" : "track");
     printf("dlc_test=%s\n", dlc_gens ? "lane-change GA per configuration" : "hand-picked lane-change function");
     for (int b = 0; b < nb; b++)
         printf("b1_%.2f_radius_mm=%.3f\nb1_%.2f_max_slip_deg=%.4f\nb1_%.2f_fitness=%.6f\nb1_%.2f_dlc_cost_mm=%.3f\n"

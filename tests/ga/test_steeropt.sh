@@ -173,3 +173,13 @@ $SO turn --run 7 > /dev/null 2> "$T/e2"; rc=$?
 if [ $rc -eq 2 ] && grep -q '1 .. 6' "$T/e2"; then pass usage_error_run_range; else fail usage_error_run_range "exit $rc"; fi
 $SO sphere --resume "$T/t1" > /dev/null 2> "$T/e3"; rc=$?
 if [ $rc -ne 0 ] && grep -q "problem 'turn'" "$T/e3"; then pass resume_checks_problem; else fail resume_checks_problem "exit $rc: $(cat "$T/e3")"; fi
+
+# 9. sweep over the bias (METHOD.md 6): one optimisation per b1, each tested in the lane change
+$SO sweep --b1 0.4,0.7 --pop 6 --max-gen 2 --quiet --out "$T/sw" > "$T/sw.txt" 2> "$T/sw.err"
+rc=$?
+if [ $rc -eq 0 ] && [ -n "$(key "$T/sw.txt" b1_0.40_radius_mm)" ] && [ -n "$(key "$T/sw.txt" b1_0.70_dlc_cost_mm)" ] \
+   && [ "$(($(wc -l < "$T/sw/sweep.csv") - 1))" = 2 ] && grep -q '<svg' "$T/sw/tradeoff.svg"; then
+  pass sweep_runs_each_bias_and_lane_change
+else
+  fail sweep_runs_each_bias_and_lane_change "exit $rc: $(head -2 "$T/sw.err")"
+fi
