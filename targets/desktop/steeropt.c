@@ -1450,10 +1450,20 @@ static int cmd_sweep(int argc, char **argv)
         rc = 1;
     }
     printf("sweep_csv=%s\n", path);
-    /* the trade-off: max slip against radius, one point per bias */
+    /* the trade-off: max slip against radius, one point per bias, and the original
+     * configuration for reference */
+    ms_turn_result orig;
+    double ox = NAN, oy = NAN;
+    if (ms_turn_run_local(g_vehicle, &to, ms_maxangles_original.thesis_mdeg, NULL, &orig) == MS_TURN_OK) {
+        ox = orig.radius_mm;
+        oy = orig.max_slip_deg;
+        printf("original_radius_mm=%.3f\noriginal_max_slip_deg=%.4f\n", ox, oy);
+    }
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
     ms_svg_extend_range(&xlo, &xhi, rad, 1, (size_t)nb);
     ms_svg_extend_range(&ylo, &yhi, slip, 1, (size_t)nb);
+    ms_svg_extend_range(&xlo, &xhi, &ox, 1, 1);
+    ms_svg_extend_range(&ylo, &yhi, &oy, 1, 1);
     ms_svg_nice_range(&xlo, &xhi);
     ms_svg_nice_range(&ylo, &yhi);
     path_in(path, sizeof path, dir, "tradeoff.svg");
@@ -1463,6 +1473,8 @@ static int cmd_sweep(int argc, char **argv)
                      "curb-to-curb radius (mm)", "max tire slip (deg)");
         ms_svg_line(&sv, rad, 1, slip, 1, (size_t)nb, "#1f77b4", 1.0, "4,3", NULL);
         ms_svg_markers(&sv, rad, 1, slip, 1, (size_t)nb, "#1f77b4", 'o', 6.0, "GA best per b1");
+        if (isfinite(ox))
+            ms_svg_markers(&sv, &ox, 1, &oy, 1, 1, "#d62728", 'x', 8.0, "original configuration (1.1)");
         for (int b = 0; b < nb; b++) {
             char lab[48];
             snprintf(lab, sizeof lab, "b1 %.2f%s", b1s[b], passed[b] ? " (DLC pass)" : "");
