@@ -423,7 +423,7 @@ static void usage(FILE *o)
         "usage: steerplant turn|dlc|slc [options]\n"
         "The vehicle model on a CAN bus: plays the maneuver, sends demand + speed frames,\n"
         "applies the wheel-command frames of the steering node (build/steerd).\n"
-        "  --if IFNAME          CAN interface (default vcan0)\n"
+        "  --can IFNAME         SocketCAN interface (default vcan0; as steerd's --can)\n"
         "  --mode M             lockstep (default; steerd --trigger rx), realtime, local\n"
         "  --wait-ms N          lockstep: answer timeout per step, 1..60000 (default 2000)\n"
         "maneuver options (as steersim's):\n"
@@ -513,7 +513,7 @@ int main(int argc, char **argv)
         if (i + 1 >= argc) { fprintf(stderr, "steerplant: %s needs a value\n", a); return 2; }
         const char *v = argv[++i];
         double x;
-        if (!strcmp(a, "--if")) ifname = v;
+        if (!strcmp(a, "--can")) ifname = v;
         else if (!strcmp(a, "--mode")) {
             if (!strcmp(v, "lockstep")) p.mode = MODE_LOCKSTEP;
             else if (!strcmp(v, "realtime")) p.mode = MODE_REALTIME;

@@ -26,7 +26,7 @@ for i in 1 2 3; do
   "$B/steerd" --can "$IF" --trigger rx --config "$T/ls.cfg" > "$T/sd$i" 2> /dev/null &
   sd=$!
   k=0; while [ "$(rx_entries)" -le "$n0" ] && [ $k -lt 100 ]; do sleep 0.1; k=$((k + 1)); done
-  "$B/steerplant" turn --if "$IF" --mode lockstep > "$T/pl$i" 2> /dev/null || { kill $sd; exit 1; }
+  "$B/steerplant" turn --can "$IF" --mode lockstep > "$T/pl$i" 2> /dev/null || { kill $sd; exit 1; }
   kill -INT $sd; wait $sd
   rates+=( "$(kv "$T/pl$i" plant_steps_per_s)" )
 done

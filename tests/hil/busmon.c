@@ -88,7 +88,7 @@ int main(int argc, char **argv)
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--help")) { usage(stdout); return 0; }
         if (v == NULL) { fprintf(stderr, "busmon: %s needs a value\n", a); return 2; }
-        if (!strcmp(a, "--if")) ifname = v;
+        if (!strcmp(a, "--if") || !strcmp(a, "--can")) ifname = v;
         else if (!strcmp(a, "--candump")) dump = v;
         else if (!strcmp(a, "--ready")) ready = v;
         else if (!strcmp(a, "--step-us")) {

@@ -137,7 +137,7 @@ done
 "$PLANT" turn --mode local > "$T/turn.local" 2> "$T/turn.local.err"
 cap_start turn
 steerd_start turn --trigger rx --config "$T/lockstep_turn.cfg" --log "$T/turn.steerd.log"
-"$PLANT" turn --if "$IF" --mode lockstep > "$T/turn.plant" 2> "$T/turn.plant.err"
+"$PLANT" turn --can "$IF" --mode lockstep > "$T/turn.plant" 2> "$T/turn.plant.err"
 prc=$?
 steerd_stop
 cap_stop
@@ -182,7 +182,7 @@ check hil_turn_candump_dbc_equals_steerd_log "candump/DBC gives $nw wheel frames
 "$PLANT" dlc --mode local > "$T/dlc.local" 2> /dev/null
 cap_start dlc
 steerd_start dlc --trigger rx --config "$T/lockstep_dlc.cfg"
-"$PLANT" dlc --if "$IF" --mode lockstep > "$T/dlc.plant" 2> "$T/dlc.plant.err"
+"$PLANT" dlc --can "$IF" --mode lockstep > "$T/dlc.plant" 2> "$T/dlc.plant.err"
 prc=$?
 steerd_stop
 cap_stop
@@ -204,7 +204,7 @@ check hil_dlc_bus_monitor "$(mon_why dlc)" mon_ok dlc
 # of each fault kind on demand and speed frames.
 cap_start faults
 steerd_start faults --trigger rx --config "$T/lockstep_turn.cfg"
-"$PLANT" turn --if "$IF" --mode lockstep --duration 8 --window 4 --ramp 2 --allow-unsteady --fault-speed \
+"$PLANT" turn --can "$IF" --mode lockstep --duration 8 --window 4 --ramp 2 --allow-unsteady --fault-speed \
   --drop-share 0.04 --corrupt-share 0.04 --repeat-share 0.04 --skip-share 0.04 --seed 7 \
   > "$T/faults.plant" 2> "$T/faults.plant.err"
 prc=$?
@@ -236,7 +236,7 @@ check hil_faults_bus_monitor "$(mon_why faults)" mon_ok faults
 # of silence at t = 1 s, then from t = 2.5 s every frame 150 ms late (> timeout).
 cap_start rt
 steerd_start rt --period-us $((PERIOD_MS * 1000))
-"$PLANT" turn --if "$IF" --mode realtime --duration 4 --window 3 --ramp 1 --allow-unsteady \
+"$PLANT" turn --can "$IF" --mode realtime --duration 4 --window 3 --ramp 1 --allow-unsteady \
   --silence-at 1.0 --silence-ms 300 --delay-at 2.5 --delay-ms 150 > "$T/rt.plant" 2> "$T/rt.plant.err"
 prc=$?
 sleep 0.3
