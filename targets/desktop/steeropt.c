@@ -1480,7 +1480,7 @@ static int cmd_sweep(int argc, char **argv)
             snprintf(lab, sizeof lab, "b1 %.2f%s", b1s[b], passed[b] ? " (DLC pass)" : "");
             ms_svg_text(&sv, rad[b], slip[b], "start", lab);
         }
-        ms_svg_legend(&sv, 0);
+        ms_svg_legend_at(&sv, 95.0, 370.0); /* bottom left: the points run top left to bottom right */
         if (!ms_svg_close(&sv))
             rc = 1;
     } else {
