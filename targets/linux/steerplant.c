@@ -47,7 +47,9 @@
 #include "ms_proto.h"
 #include "ms_steer.h"
 #include "ms_steer_provider.h"
+#include "ms_tirfile.h"
 #include "ms_turn.h"
+#include "ms_vehfile.h"
 #include "ms_vehicle.h"
 #include "steerplant_report.h"
 
@@ -437,6 +439,9 @@ static void usage(FILE *o)
         "  --params a1,..,d2    lane change: eq. 5.1 parameters (default: steersim's)\n"
         "  --start M            lane change: course start ahead of the initial CoG (default 42)\n"
         "  --dt S               model step\n"
+        "  --vehicle FILE       vehicle file (default: the built-in reference 8x8)\n"
+        "  --tire FILE          PAC2002 .tir file (overrides the vehicle file's)\n"
+        "  --steer-period-ms MS steering period (default 10; steerd --period-us must match)\n"
         "faults (on the demand frames; --fault-speed also on the speed frames):\n"
         "  --drop-share P       drop a share P of the frames, 0..1\n"
         "  --corrupt-share P    send a share P with a corrupted CRC\n"
@@ -499,7 +504,8 @@ int main(int argc, char **argv)
     const char *ifname = "vcan0";
     double speed_kmh = is_turn ? 10.0 : MS_DLC_SPEED_KMH, duration = -1, wstart = -1, ramp = -1;
     int32_t angles[2 * MS_MAX_AXLES];
-    double start_m = -1, dt = -1;
+    double start_m = -1, dt = -1, steer_period_ms = -1;
+    const char *vehfile = NULL, *tirfile = NULL;
     bool allow_unsteady = false;
     int n_angles = 0;
     double lane[MS_LANE_N_PARAMS];
@@ -545,6 +551,13 @@ int main(int argc, char **argv)
             if (!parse_double(v, 0, 600, &ramp)) return bad_value(a, v, "0 .. 600 s");
         } else if (!strcmp(a, "--start")) {
             if (!parse_double(v, 0, 1000, &start_m)) return bad_value(a, v, "0 .. 1000 m");
+        } else if (!strcmp(a, "--vehicle")) {
+            vehfile = v;
+        } else if (!strcmp(a, "--tire")) {
+            tirfile = v;
+        } else if (!strcmp(a, "--steer-period-ms")) {
+            if (!parse_double(v, 1, 100, &steer_period_ms) || steer_period_ms != floor(steer_period_ms))
+                return bad_value(a, v, "a whole number of ms in 1 .. 100 (give steerd the same --period-us)");
         } else if (!strcmp(a, "--dt")) {
             if (!parse_double(v, 1e-5, 0.01, &dt)) return bad_value(a, v, "1e-5 .. 0.01 s");
         } else if (!strcmp(a, "--drop-share")) {
@@ -586,7 +599,18 @@ int main(int argc, char **argv)
     }
     p.rng = p.flt.seed;
 
-    const ms_vehicle_params *vp = &ms_vehicle_ref8x8;
+    static ms_vehicle_params vparams;
+    vparams = ms_vehicle_ref8x8;
+    char verr[256];
+    if (vehfile && ms_vehfile_load(vehfile, &vparams, verr, sizeof verr) != 0) {
+        fprintf(stderr, "steerplant: --vehicle: %s\n", verr);
+        return 2;
+    }
+    if (tirfile && ms_tirfile_load(tirfile, &vparams.tire, verr, sizeof verr) != 0) {
+        fprintf(stderr, "steerplant: --tire: %s\n", verr);
+        return 2;
+    }
+    const ms_vehicle_params *vp = &vparams;
     p.n_axles = vp->n_axles;
     if (n_angles && n_angles != 2 * vp->n_axles) {
         fprintf(stderr, "steerplant: --angles has %d values: allowed exactly %u (L1..Ln, R1..Rn)\n",
@@ -594,6 +618,11 @@ int main(int argc, char **argv)
         return 2;
     }
 
+    if (!n_angles && vp->n_axles != 4) {
+        fprintf(stderr, "steerplant: the vehicle has %u axles: give --angles (%u values)\n",
+                (unsigned)vp->n_axles, 2u * vp->n_axles);
+        return 2;
+    }
     /* The steering configuration: only the local mode steers with it; over CAN
      * steerd has its own (give it the same --angles). */
     ms_steer_cfg cfg;
@@ -606,6 +635,7 @@ int main(int argc, char **argv)
 
     if (p.mode == MODE_LOCAL) {
         ms_steer_params par = ms_steer_params_default;
+        if (steer_period_ms > 0) par.step_us = (uint32_t)steer_period_ms * 1000u;
         if (ms_steer_init(&p.core, &cfg, &par) != MS_STEER_OK) {
             fprintf(stderr, "steerplant: the steering core rejected the configuration\n");
             return 2;
@@ -629,6 +659,7 @@ int main(int argc, char **argv)
         if (wstart >= 0) o.window_start_s = wstart;
         if (ramp >= 0) o.ramp_s = ramp;
         if (dt > 0) o.dt_s = dt;
+        if (steer_period_ms > 0) o.steer_period_us = (uint32_t)steer_period_ms * 1000u;
         p.period_us = o.steer_period_us;
         ms_turn_result res;
         ms_turn_status st = ms_turn_run(vp, &o, plant_provider, &p, NULL, &res);
@@ -648,6 +679,7 @@ int main(int argc, char **argv)
         if (duration > 0) o.duration_s = duration;
         if (start_m >= 0) o.course_start_m = start_m;
         if (dt > 0) o.dt_s = dt;
+        if (steer_period_ms > 0) o.steer_period_us = (uint32_t)steer_period_ms * 1000u;
         p.period_us = o.steer_period_us;
         ms_lane_params lp;
         if (n_lane) ms_lane_params_from_array(&lp, lane);
@@ -674,6 +706,7 @@ int main(int argc, char **argv)
     if (p.err_rc) fprintf(stderr, "steerplant: %s\n", p.err);
 
     double wall_s = (double)(mono_us() - wall0) / 1e6;
+    printf("\n");
     static const char *const mode_name[] = { "lockstep", "realtime", "local" };
     printf("plant_mode=%s\n", mode_name[p.mode]);
     printf("plant_provider_calls=%lu\n", (unsigned long)p.provider_calls);

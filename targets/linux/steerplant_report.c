@@ -11,10 +11,8 @@ ms_cfg_error plant_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_
 
 void plant_default_lane(ms_lane_params *lp, bool single)
 {
-    /* steersim's defaults: the example set, or for the single lane change its
-     * own first bracket (targets/desktop/steersim_dlc.c). */
-    static const ms_lane_params slc = { 3.5, 3.25, 3.9, 4.0, 0, 0, 0, 0 };
-    *lp = single ? slc : ms_lane_params_example;
+    /* steersim's defaults (targets/desktop/steersim_dlc.c). */
+    *lp = single ? ms_lane_params_example_single : ms_lane_params_example;
 }
 
 static const char *wheel_label(int i, char *buf, size_t n)
@@ -34,6 +32,7 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
     fprintf(o, "speed_kmh=%.3f\n", opts->speed_mps * 3.6);
     fprintf(o, "dt_s=%g\n", opts->dt_s);
     fprintf(o, "steady=%d\n", r->steady ? 1 : 0);
+    fprintf(o, "simulated_s=%.3f\n", r->simulated_s);
     if (!r->steady) {
         fprintf(o, "not_steady=%s%s%s%s%s\n", (r->not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
                 (r->not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",
@@ -69,7 +68,6 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
     fprintf(o, "%-34s %14.3f\n", "roll (deg)", r->roll_deg);
     fprintf(o, "%-34s %14.3f\n", "yaw rate (deg/s)", r->yaw_rate_dps);
     fprintf(o, "%-34s %14.0f\n", "min tire load (N)", r->min_fz_n);
-    fprintf(o, "\n");
     return r->steady ? 0 : 3;
 }
 
@@ -125,7 +123,11 @@ void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_lane_params *lp,
             opts->speed_mps * 3.6, r->passed ? "PASSED" : "FAILED", r->cost_mm);
     fprintf(o, "  %-34s %10.1f %%\n", "max steering (front-left / max)", r->max_steer_pct);
     fprintf(o, "  %-34s %10.2f km/h\n", "min speed", r->min_speed_kmh);
+    fprintf(o, "  %-34s %10.1f %%\n", "max throttle demand", r->max_throttle_pct);
     fprintf(o, "  %-34s %10.3f g\n", "max lateral acceleration (CoG)", r->max_lat_acc_g);
+    fprintf(o, "  %-34s %10.2f deg/s\n", "max yaw rate", r->max_yaw_rate_dps);
+    fprintf(o, "  %-34s %10.2f deg\n", "max roll", r->max_roll_deg);
+    fprintf(o, "  %-34s %10.0f N (%s)%s\n", "min tire normal force", r->min_fz_n, wfz, r->lift_off ? " LIFT-OFF" : "");
     fprintf(o, "  %-34s %10.2f deg (%s)\n", "max tire slip angle", r->max_slip_deg, wsl);
     fprintf(o, "  %-34s %10.4f deg\n", "max rear-axle command (axles 3-4)", r->max_rear_steer_deg);
 }

@@ -80,10 +80,22 @@ cap_start() { # tag [busmon args]
   mon_pid=$!
   wait_bound $((n0 + 1))
 }
+# Stop a background process with SIGINT (its clean exit prints its summary);
+# one that does not end within 5 s is killed and its status is 137.
+stop_proc() { # pid name
+  local i=0
+  kill -INT "$1" 2> /dev/null
+  while kill -0 "$1" 2> /dev/null && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+  if kill -0 "$1" 2> /dev/null; then
+    echo "hil: $2 did not stop within 5 s of SIGINT: killed"
+    kill -KILL "$1" 2> /dev/null
+  fi
+  wait "$1" 2> /dev/null
+}
 cap_stop() {
   sleep 0.2
-  kill -INT "$mon_pid" 2> /dev/null; wait "$mon_pid"; mon_rc=$?
-  kill -INT "$cd_pid" 2> /dev/null; wait "$cd_pid" 2> /dev/null
+  stop_proc "$mon_pid" busmon; mon_rc=$?
+  stop_proc "$cd_pid" candump
   [ "$FAST" = "$T" ] || mv "$FAST/$cap_tag.candump" "$T/$cap_tag.candump"
 }
 steerd_start() { # tag args...
@@ -95,7 +107,7 @@ steerd_start() { # tag args...
   wait_bound "$n0"
 }
 steerd_stop() {
-  kill -INT "$sd_pid" 2> /dev/null; wait "$sd_pid"; sd_rc=$?
+  stop_proc "$sd_pid" steerd; sd_rc=$?
 }
 mon_ok() { # tag: no violation, every frame of steerd decoded
   [ "$mon_rc" -eq 0 ] && [ "$(kv "$T/$1.mon" busmon_limit_violations)" = 0 ] &&

@@ -157,6 +157,24 @@ static void test_safe_entry_cycles(void)
     MS_CHECK_EQ_INT(m.st.status_bad_crc, 0);
 }
 
+/* A node that starts in the safe state (no demand yet) says nothing about its
+ * reaction to silence: that entry is counted but not measured. */
+static void test_safe_before_first_demand_not_measured(void)
+{
+    busmon m;
+    busmon_init(&m, &ms_cfg_original, STEP_US);
+    for (uint8_t c = 0; c < 12; c++) status(&m, MS_NODE_INIT, c);
+    status(&m, MS_NODE_SAFE, 12);
+    MS_CHECK_EQ_INT(m.st.safe_entries, 1);
+    MS_CHECK_EQ_INT(m.st.cycles_to_safe_max, 0);
+    demand(&m, 0, true);
+    status(&m, MS_NODE_ACTIVE, 13);
+    status(&m, MS_NODE_ACTIVE, 14);
+    status(&m, MS_NODE_SAFE, 15);
+    MS_CHECK_EQ_INT(m.st.safe_entries, 2);
+    MS_CHECK_EQ_INT(m.st.cycles_to_safe_max, 3);
+}
+
 static void test_candump_parse(void)
 {
     ms_can_frame f;
@@ -180,6 +198,7 @@ int main(void)
     MS_RUN(test_slew_jump_caught);
     MS_RUN(test_bad_crc_and_counter_caught);
     MS_RUN(test_safe_entry_cycles);
+    MS_RUN(test_safe_before_first_demand_not_measured);
     MS_RUN(test_candump_parse);
     return ms_test_finish();
 }
