@@ -12,6 +12,9 @@
  * bit-identically; Ctrl-C (SIGINT/SIGTERM) stops after the current generation
  * with a valid checkpoint.
  */
+/* realpath() is XSI */
+#define _XOPEN_SOURCE 700
+
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -36,6 +39,7 @@
 #include "ms_svg.h"
 #include "ms_trace.h"
 #include "ms_turn.h"
+#include "ms_vehfile.h"
 #include "ms_vehicle.h"
 
 static volatile sig_atomic_t g_stop = 0;
@@ -102,6 +106,7 @@ typedef struct {
     const char *out_dir;
     const char *resume_dir;
     int ga_flags_given;          /* a GA setting was given (refused with --resume) */
+    const char *vehicle_path;    /* --vehicle FILE (NULL: the built-in reference 8x8) */
     int quiet;
 } common_opts;
 
@@ -151,6 +156,7 @@ static const char common_help[] =
     "  --threads N          evaluation threads (default: the number of cores)\n"
     "  --out DIR            output directory (default build/steeropt-<command>)\n"
     "  --resume DIR         continue the run checkpointed in DIR (settings from the checkpoint)\n"
+    "  --vehicle FILE       vehicle parameter file instead of the built-in reference 8x8\n"
     "  --quiet              no progress lines\n";
 
 /* Parse one common option at argv[*i]; returns 0 handled, 1 not a common option, 2 error. */
@@ -224,6 +230,10 @@ static int parse_common(int argc, char **argv, int *i, common_opts *c)
         if (!v || !*v)
             rc = bad_value(o, v, "a directory holding checkpoint.txt");
         c->resume_dir = v;
+    } else if (!strcmp(o, "--vehicle")) {
+        if (!v || !*v)
+            rc = bad_value(o, v, "a vehicle parameter file (data/ref8x8.veh format)");
+        c->vehicle_path = v;
     } else if (!strcmp(o, "--quiet")) {
         ga = 0;
         takes = 0;
@@ -287,6 +297,16 @@ static void add_extra(app *a, const char *key, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(kv->value, sizeof kv->value, fmt, ap);
     va_end(ap);
+}
+
+/* The vehicle file as an absolute path, so a resume from another directory finds it. */
+static void add_vehicle_extra(app *a, const common_opts *c)
+{
+    char abs[4096];
+    if (!c->vehicle_path)
+        add_extra(a, "vehicle", "builtin");
+    else
+        add_extra(a, "vehicle", "%s", realpath(c->vehicle_path, abs) ? abs : c->vehicle_path);
 }
 
 static void csv_header(FILE *f, const app *a)
@@ -446,6 +466,12 @@ static int run_ga(app *a, common_opts *c, const char *default_dir)
             rc = 1;
             goto out;
         }
+        if (ga.term != MS_GA_RUNNING && access(csv, F_OK) != 0) {
+            fprintf(stderr, "steeropt: --resume %s: the run there is complete (termination=%s); nothing to resume\n",
+                    dir, ms_ga_termination_name(ga.term));
+            rc = 1;
+            goto out;
+        }
         if (csv_truncate(csv, ga.generation)) {
             fprintf(stderr, "steeropt: --resume %s: cannot read %s: %s\n", dir, csv, strerror(errno));
             rc = 1;
@@ -557,6 +583,36 @@ out:
     return rc;
 }
 
+static const ms_vehicle_params *g_vehicle = &ms_vehicle_ref8x8;
+static ms_vehicle_params g_vehicle_buf;
+static char g_vehicle_path[1024];
+
+/* The vehicle of the run: --vehicle FILE (or the checkpoint's) or the built-in one. */
+static int setup_vehicle(const common_opts *c)
+{
+    if (!c->vehicle_path)
+        return 0;
+    char err[1024];
+    g_vehicle_buf = ms_vehicle_ref8x8; /* the tire stays the built-in one unless the file names a .tir */
+    if (ms_vehfile_load(c->vehicle_path, &g_vehicle_buf, err, sizeof err)) {
+        fprintf(stderr, "steeropt: --vehicle: %s\n", err);
+        return USAGE_ERR;
+    }
+    ms_vehicle_error ve;
+    if (ms_vehicle_check(&g_vehicle_buf, &ve) != MS_VEH_OK) {
+        fprintf(stderr, "steeropt: --vehicle %s: parameter %s is invalid (%s)\n", c->vehicle_path,
+                ve.field ? ve.field : "?", ms_vehicle_status_name(ve.code));
+        return USAGE_ERR;
+    }
+    if (g_vehicle_buf.n_axles != 4) {
+        fprintf(stderr, "steeropt: --vehicle %s: %u axles (allowed: 4, the 8-gene problems)\n", c->vehicle_path,
+                (unsigned)g_vehicle_buf.n_axles);
+        return USAGE_ERR;
+    }
+    g_vehicle = &g_vehicle_buf;
+    return 0;
+}
+
 /* Resume: load the header, check the problem, take its settings. */
 static int resume_header(common_opts *c, const char *problem, ms_ckpt_header *h)
 {
@@ -577,6 +633,11 @@ static int resume_header(common_opts *c, const char *problem, ms_ckpt_header *h)
         return USAGE_ERR;
     }
     c->set = h->set;
+    const char *veh = ms_ckpt_extra(h, "vehicle");
+    if (veh && strcmp(veh, "builtin")) {
+        snprintf(g_vehicle_path, sizeof g_vehicle_path, "%s", veh);
+        c->vehicle_path = g_vehicle_path;
+    }
     return 0;
 }
 
@@ -672,7 +733,6 @@ static int turn_report(app *a, const ms_ga *ga, const char *dir)
     return rc;
 }
 
-static const ms_vehicle_params *g_vehicle = &ms_vehicle_ref8x8;
 
 static void turn_help(void)
 {
@@ -775,6 +835,8 @@ static int cmd_turn(int argc, char **argv)
     ms_turn_opts to;
     ms_turn_opts_default(&to);
     to.early_stop = early != 0;
+    if (setup_vehicle(&c))
+        return USAGE_ERR;
     if (!ms_prob_turn_init(&ta.t, g_vehicle, &to, kind, b1)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
@@ -783,6 +845,7 @@ static int cmd_turn(int argc, char **argv)
     app a;
     memset(&a, 0, sizeof a);
     a.name = "turn";
+    add_vehicle_extra(&a, &c);
     ms_prob_turn_problem(&ta.t, &a.prob);
     a.gene_name = ms_turn_gene_name;
     a.report = turn_report;
@@ -975,6 +1038,8 @@ static int cmd_dlc(int argc, char **argv)
     ms_dlc_opts_default(&o);
     o.stop_after_course = true; /* the cost is complete once every corner has left the course */
     o.lane_basis = body_basis ? MS_DLC_BASIS_BODY : MS_DLC_BASIS_TRACK;
+    if (setup_vehicle(&c))
+        return USAGE_ERR;
     if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg, b1)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
@@ -982,6 +1047,7 @@ static int cmd_dlc(int argc, char **argv)
     app a;
     memset(&a, 0, sizeof a);
     a.name = "dlc";
+    add_vehicle_extra(&a, &c);
     ms_prob_dlc_problem(&da.d, &a.prob);
     a.gene_name = ms_dlc_gene_name;
     a.report = dlc_report;
@@ -1095,6 +1161,8 @@ static int cmd_calibrate(int argc, char **argv)
     }
     ms_turn_opts to;
     ms_turn_opts_default(&to);
+    if (setup_vehicle(&c))
+        return USAGE_ERR;
     if (!ms_prob_calib_init(&ca.cal, g_vehicle, &to)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
@@ -1102,6 +1170,7 @@ static int cmd_calibrate(int argc, char **argv)
     app a;
     memset(&a, 0, sizeof a);
     a.name = "calibrate";
+    add_vehicle_extra(&a, &c);
     ms_prob_calib_problem(&ca.cal, &a.prob);
     a.gene_name = ms_calib_gene_name;
     a.report = calib_report;
@@ -1187,6 +1256,7 @@ static int cmd_sphere(int argc, char **argv)
     app a;
     memset(&a, 0, sizeof a);
     a.name = "sphere";
+    add_vehicle_extra(&a, &c);
     a.prob.n_genes = 8;
     a.prob.lo = sa.lo;
     a.prob.hi = sa.hi;
@@ -1308,6 +1378,8 @@ static int cmd_sweep(int argc, char **argv)
     if (nb == 0)
         for (nb = 0; nb < 6; nb++)
             b1s[nb] = 0.3 + 0.1 * nb;
+    if (setup_vehicle(&c))
+        return USAGE_ERR;
     const char *dir = c.out_dir ? c.out_dir : "build/steeropt-sweep";
     if (mkdir_p(dir)) {
         fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));

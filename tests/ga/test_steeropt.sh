@@ -183,3 +183,14 @@ if [ $rc -eq 0 ] && [ -n "$(key "$T/sw.txt" b1_0.40_radius_mm)" ] && [ -n "$(key
 else
   fail sweep_runs_each_bias_and_lane_change "exit $rc: $(head -2 "$T/sw.err")"
 fi
+
+# 10. --vehicle FILE: the shipped data/ref8x8.veh is the built-in vehicle, so the run is identical
+$SO turn --vehicle data/ref8x8.veh --pop 6 --max-gen 3 --seed 11 --threads 2 --quiet --out "$T/v" > "$T/v.txt" 2> "$T/v.err"
+rc=$?
+if [ $rc -eq 0 ] && cmp -s "$T/v/generations.csv" "$T/t1/generations.csv" && grep -q '^vehicle=/.*data/ref8x8.veh$' "$T/v.txt"; then
+  pass vehicle_file_run_matches_builtin
+else
+  fail vehicle_file_run_matches_builtin "exit $rc: $(head -2 "$T/v.err")"
+fi
+$SO turn --resume "$T/v" > /dev/null 2> "$T/e4"; rc=$?
+if [ $rc -ne 0 ] && grep -q 'complete' "$T/e4"; then pass resume_of_finished_run_refused; else fail resume_of_finished_run_refused "exit $rc"; fi
