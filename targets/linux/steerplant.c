@@ -25,23 +25,16 @@
  * faulted frame the next one is always clean, so each injected fault maps to
  * exactly one E2E event at the receiver (see docs/hil.md for the expected counts).
  */
-#define _DEFAULT_SOURCE 1 /* struct ifreq (net/if.h), clock_nanosleep flags */
 #include <errno.h>
-#include <linux/can.h>
-#include <linux/can/raw.h>
 #include <math.h>
-#include <net/if.h>
-#include <poll.h>
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/ioctl.h>
-#include <sys/socket.h>
 #include <time.h>
-#include <unistd.h>
 
+#include "linux/ms_hal_linux.h"
 #include "ms_dlc.h"
 #include "ms_e2e.h"
 #include "ms_proto.h"
@@ -81,7 +74,9 @@ typedef struct {
 
 typedef struct {
     plant_mode mode;
-    int sock;
+    ms_linux_can can;             /* the SocketCAN HAL (hal/linux) */
+    ms_hal hal;
+    bool open;
     uint8_t n_axles;
     uint32_t period_us;           /* provider period (the maneuver's steer_period_us) */
     uint32_t wait_ms;             /* lockstep: per-step answer timeout */
@@ -111,15 +106,16 @@ typedef struct {
 
 static uint64_t mono_us(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+    uint64_t t = 0;
+    (void)ms_linux_clock_now(NULL, &t);
+    return t;
 }
 
 static void sleep_until_us(uint64_t t_us)
 {
-    struct timespec ts = { .tv_sec = (time_t)(t_us / 1000000u), .tv_nsec = (long)(t_us % 1000000u) * 1000L };
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, NULL) == EINTR) {}
+    /* A signal ends the HAL's sleep early: sleep again until the time has come. */
+    while (mono_us() < t_us)
+        if (ms_linux_clock_sleep_until(NULL, t_us) != MS_HAL_OK) break;
 }
 
 /* splitmix64: a fixed, documented generator so a seed gives the same faults anywhere. */
@@ -132,55 +128,43 @@ static double rng_uniform(plant *p)
     return (double)(z >> 11) * (1.0 / 9007199254740992.0);
 }
 
-static int open_can(const char *ifname, char *err, size_t errlen)
+static int open_can(plant *p, const char *ifname)
 {
-    int s = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (s < 0) {
-        snprintf(err, errlen, "socket(PF_CAN): %s (does this kernel have CAN? see docs/hil.md)", strerror(errno));
+    ms_hal_status st = ms_linux_can_open(&p->can, ifname);
+    if (st != MS_HAL_OK) {
+        snprintf(p->err, sizeof p->err, "interface '%s': %s: %s%s", ifname, p->can.last_call ? p->can.last_call : "open",
+                 strerror(p->can.last_errno),
+                 st == MS_HAL_ENOTSUP ? " (this kernel has no SocketCAN: see docs/hil.md)" : "");
         return -1;
     }
-    struct ifreq ifr;
-    memset(&ifr, 0, sizeof ifr);
-    snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", ifname);
-    if (ioctl(s, SIOCGIFINDEX, &ifr) < 0) {
-        snprintf(err, errlen, "interface '%s': %s", ifname, strerror(errno));
-        close(s);
-        return -1;
-    }
+    p->hal = ms_linux_hal(&p->can);
+    p->open = true;
     /* Only what steerd sends: wheel commands, status, heartbeat. */
-    struct can_filter flt[MS_MAX_AXLES + 2];
-    unsigned n = 0;
-    for (unsigned a = 0; a < MS_MAX_AXLES; a++)
-        flt[n++] = (struct can_filter){ .can_id = MS_ID_WHEEL_BASE + a, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
-    flt[n++] = (struct can_filter){ .can_id = MS_ID_STATUS, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
-    flt[n++] = (struct can_filter){ .can_id = MS_ID_HEARTBEAT, .can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG };
-    (void)setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, flt, (socklen_t)(n * sizeof flt[0]));
-    struct sockaddr_can addr;
-    memset(&addr, 0, sizeof addr);
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = ifr.ifr_ifindex;
-    if (bind(s, (struct sockaddr *)&addr, sizeof addr) < 0) {
-        snprintf(err, errlen, "bind to '%s': %s", ifname, strerror(errno));
-        close(s);
+    uint32_t ids[MS_MAX_AXLES + 2];
+    size_t n = 0;
+    for (uint32_t a = 0; a < MS_MAX_AXLES; a++) ids[n++] = MS_ID_WHEEL_BASE + a;
+    ids[n++] = MS_ID_STATUS;
+    ids[n++] = MS_ID_HEARTBEAT;
+    st = ms_hal_can_set_filters(&p->hal, ids, n);
+    if (st != MS_HAL_OK && st != MS_HAL_ENOTSUP) {
+        snprintf(p->err, sizeof p->err, "receive filters on '%s': %s", ifname, strerror(p->can.last_errno));
         return -1;
     }
-    return s;
+    return 0;
 }
 
 static int send_frame(plant *p, const ms_can_frame *f)
 {
-    struct can_frame cf;
-    memset(&cf, 0, sizeof cf);
-    cf.can_id = f->id;
-    cf.can_dlc = f->len;
-    memcpy(cf.data, f->data, f->len);
-    /* vcan never blocks for long; a full queue (ENOBUFS) is retried briefly. */
-    for (int tries = 0; tries < 100; tries++) {
-        if (write(p->sock, &cf, sizeof cf) == (ssize_t)sizeof cf) return 0;
-        if (errno != ENOBUFS && errno != EAGAIN && errno != EINTR) break;
-        usleep(100);
+    /* The HAL retries a full queue briefly; a bench keeps trying a while longer
+     * (a frame the plant meant to send is never dropped silently). */
+    ms_hal_status st = MS_HAL_EBUSY;
+    for (int tries = 0; tries < 100 && st == MS_HAL_EBUSY; tries++) {
+        st = ms_hal_can_send(&p->hal, f);
+        if (st == MS_HAL_EBUSY) sleep_until_us(mono_us() + 200u);
     }
-    snprintf(p->err, sizeof p->err, "CAN write of id 0x%03x: %s", (unsigned)f->id, strerror(errno));
+    if (st == MS_HAL_OK) return 0;
+    snprintf(p->err, sizeof p->err, "CAN send of id 0x%03x: %s (%s)", (unsigned)f->id,
+             p->can.last_call ? p->can.last_call : "send", strerror(p->can.last_errno));
     return -1;
 }
 
@@ -272,14 +256,14 @@ static bool fault_frame(plant *p, int s, ms_can_frame *f, uint16_t data_id, doub
 }
 
 /* Take one frame from steerd into the plant's view; *step_done on a status frame. */
-static void take_frame(plant *p, const struct can_frame *cf, bool *step_done, uint8_t *got_mask,
+static void take_frame(plant *p, const ms_can_frame *fp, bool *step_done, uint8_t *got_mask,
                        ms_steer_output *next, uint16_t *status_seq, uint8_t *wheel_ctr_ok_mask, uint8_t want_ctr)
 {
-    ms_can_frame f;
-    memset(&f, 0, sizeof f);
-    f.id = cf->can_id & CAN_SFF_MASK;
-    f.len = cf->can_dlc > 8 ? 8 : cf->can_dlc;
-    memcpy(f.data, cf->data, f.len);
+    ms_can_frame f = *fp;
+    if (f.flags & (MS_CAN_FLAG_EXTENDED | MS_CAN_FLAG_RTR | MS_CAN_FLAG_ERROR)) {
+        p->bad_frames++;
+        return;
+    }
     if (f.id >= MS_ID_WHEEL_BASE && f.id < MS_ID_WHEEL_BASE + MS_MAX_AXLES) {
         uint8_t axle;
         ms_msg_wheel w;
@@ -382,15 +366,20 @@ static int plant_provider(void *ctx, const ms_steer_input *in, uint32_t now_us, 
         /* Wait for this step's burst (wheel frames, then the status frame). */
         uint64_t deadline = mono_us() + (uint64_t)p->wait_ms * 1000u;
         while (!step_done) {
-            uint64_t now = mono_us();
-            if (now >= deadline) break;
-            struct pollfd pf = { .fd = p->sock, .events = POLLIN, .revents = 0 };
-            int r = poll(&pf, 1, (int)((deadline - now) / 1000u) + 1);
-            if (r < 0 && errno == EINTR) continue;
-            if (r <= 0) continue;
-            struct can_frame cf;
-            if (read(p->sock, &cf, sizeof cf) != (ssize_t)sizeof cf) continue;
-            take_frame(p, &cf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
+            ms_can_frame rf;
+            ms_hal_status rs = ms_hal_can_recv(&p->hal, &rf);
+            if (rs == MS_HAL_OK) {
+                take_frame(p, &rf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
+                continue;
+            }
+            if (rs != MS_HAL_EMPTY) {
+                snprintf(p->err, sizeof p->err, "CAN receive: %s (%s)", p->can.last_call ? p->can.last_call : "recv",
+                         strerror(p->can.last_errno));
+                return p->err_rc = 4;
+            }
+            if (mono_us() >= deadline) break;
+            bool readable = false;
+            (void)ms_linux_can_wait(&p->can, deadline, &readable);
         }
         if (!step_done) {
             p->missed_answers++;
@@ -405,12 +394,9 @@ static int plant_provider(void *ctx, const ms_steer_input *in, uint32_t now_us, 
         if (got != all || (clean && (ctr_ok != all || status_seq != seq_sent))) p->answer_mismatch++;
     } else if (p->mode == MODE_REALTIME) {
         /* Apply whatever steerd sent since the last call (latest per axle). */
-        for (;;) {
-            struct can_frame cf;
-            ssize_t n = recv(p->sock, &cf, sizeof cf, MSG_DONTWAIT);
-            if (n != (ssize_t)sizeof cf) break;
-            take_frame(p, &cf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
-        }
+        ms_can_frame rf;
+        while (ms_hal_can_recv(&p->hal, &rf) == MS_HAL_OK)
+            take_frame(p, &rf, &step_done, &got, &next, &status_seq, &ctr_ok, want_ctr);
     }
     p->out = next;
     *out = p->out;
@@ -500,7 +486,6 @@ int main(int argc, char **argv)
     p.wait_ms = 2000;
     p.flt.skip_by = 5;
     p.flt.seed = 1;
-    p.sock = -1;
     const char *ifname = "vcan0";
     double speed_kmh = is_turn ? 10.0 : MS_DLC_SPEED_KMH, duration = -1, wstart = -1, ramp = -1;
     int32_t angles[2 * MS_MAX_AXLES];
@@ -641,8 +626,7 @@ int main(int argc, char **argv)
             return 2;
         }
     } else {
-        p.sock = open_can(ifname, p.err, sizeof p.err);
-        if (p.sock < 0) {
+        if (open_can(&p, ifname) != 0) {
             fprintf(stderr, "steerplant: %s\n", p.err);
             return 1;
         }
@@ -735,10 +719,18 @@ int main(int argc, char **argv)
         printf("inj_%s_silent=%lu\n", sname[s], (unsigned long)c->silent);
         printf("inj_%s_gap_pending=%lu\n", sname[s], (unsigned long)c->gap_pending);
     }
-    if (p.sock >= 0) {
+    if (p.open) {
         /* Frames still held back by a delay are sent, so the receiver sees them all. */
         (void)flush_due(&p, UINT64_MAX);
-        close(p.sock);
+        ms_hal_errors he;
+        if (ms_hal_can_get_errors(&p.hal, &he) == MS_HAL_OK) {
+            printf("plant_hal_rx_frames=%lu\n", (unsigned long)he.rx_frames);
+            printf("plant_hal_tx_frames=%lu\n", (unsigned long)he.tx_frames);
+            printf("plant_hal_rx_overflow=%lu\n", (unsigned long)he.rx_overflow);
+            printf("plant_hal_tx_retries=%lu\n", (unsigned long)he.tx_retries);
+            printf("plant_hal_error_frames=%lu\n", (unsigned long)he.error_frames);
+        }
+        ms_linux_can_close(&p.can);
     }
     return rc;
 }
