@@ -109,9 +109,10 @@ steerd_start() { # tag args...
 steerd_stop() {
   stop_proc "$sd_pid" steerd; sd_rc=$?
 }
-mon_ok() { # tag: no violation, every frame of steerd decoded
+mon_ok() { # tag: no violation, every frame of steerd decoded, none missed by the monitor
   [ "$mon_rc" -eq 0 ] && [ "$(kv "$T/$1.mon" busmon_limit_violations)" = 0 ] &&
-    [ "$(kv "$T/$1.mon" busmon_slew_violations)" = 0 ] && [ "$(kv "$T/$1.mon" busmon_wheel)" -gt 0 ]
+    [ "$(kv "$T/$1.mon" busmon_slew_violations)" = 0 ] && [ "$(kv "$T/$1.mon" busmon_wheel)" -gt 0 ] &&
+    [ "$(kv "$T/$1.mon" busmon_wheel_bad_counter)" = 0 ]
 }
 mon_why() { echo "busmon rc=$mon_rc: $(grep -E 'violations|bad|first_violation|busmon_wheel=' "$T/$1.mon" | tr '\n' ' ')"; }
 same_kv() { # file1 file2 key: identical printed value
@@ -286,7 +287,7 @@ steerd_stop
 cap_stop
 S=$T/cs.steerd
 got="demand ok=$(kv "$S" demand_ok) wrong_crc=$(kv "$S" demand_wrong_crc) wrong_length=$(kv "$S" demand_wrong_length) repeated=$(kv "$S" demand_repeated); speed ok=$(kv "$S" speed_ok)"
-check hil_cansend_accepted_rejected "$got (want ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2)" \
-  test "$got" = "demand ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2"
+check hil_cansend_accepted_rejected "$got (want ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2); $(mon_why cs)" \
+  eval '[ "$got" = "demand ok=2 wrong_crc=1 wrong_length=1 repeated=1; speed ok=2" ] && mon_ok cs'
 
 [ $nfail -eq 0 ]
