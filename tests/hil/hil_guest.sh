@@ -155,8 +155,11 @@ prc=$?
 steerd_stop
 cap_stop
 calls=$(kv "$T/turn.plant" plant_provider_calls)
-check hil_turn_lockstep_runs "plant rc=$prc, $(cat "$T/turn.plant.err" | tail -n 2 | tr '\n' ' ') answers=$(kv "$T/turn.plant" plant_answers)/$calls mismatches=$(kv "$T/turn.plant" plant_answer_mismatch) steerd rc=$sd_rc" \
-  test "$prc" = 0 -a "$(kv "$T/turn.plant" plant_answers)" = "$calls" -a "$(kv "$T/turn.plant" plant_answer_mismatch)" = 0 -a "${calls:-0}" -gt 0
+SD=$T/turn.steerd
+check hil_turn_lockstep_runs "plant rc=$prc, $(tail -n 2 "$T/turn.plant.err" | tr '\n' ' ') answers=$(kv "$T/turn.plant" plant_answers)/$calls mismatches=$(kv "$T/turn.plant" plant_answer_mismatch); steerd rc=$sd_rc steps=$(kv "$SD" steps) demand_ok=$(kv "$SD" demand_ok) watchdog_steps=$(kv "$SD" watchdog_steps)" \
+  eval '[ "$prc" = 0 ] && [ "${calls:-0}" -gt 0 ] && [ "$(kv "$T/turn.plant" plant_answers)" = "$calls" ] &&
+        [ "$(kv "$T/turn.plant" plant_answer_mismatch)" = 0 ] && [ "$sd_rc" = 0 ] && [ "$(kv "$SD" steps)" = "$calls" ] &&
+        [ "$(kv "$SD" demand_ok)" = "$calls" ] && [ "$(kv "$SD" watchdog_steps)" = 0 ]'
 # The whole report, bit for bit: the CAN loop equals the in-process core with
 # the bus encoding applied (determinism of lockstep).
 sed -n '/^plant_mode=/q;p' "$T/turn.plant" > "$T/turn.plant.report"
