@@ -658,11 +658,14 @@ static void print_turn_figures(const char *prefix, const ms_turn_result *r)
 {
     printf("%sradius_mm=%.3f\n", prefix, r->radius_mm);
     printf("%sradius_lsq_mm=%.3f\n", prefix, r->radius_lsq_mm);
+    printf("%sradius_cog_mm=%.3f\n", prefix, r->radius_cog_mm);
     printf("%smax_slip_deg=%.4f\n", prefix, r->max_slip_deg);
     printf("%smax_slip_wheel=%c%d\n", prefix, (r->max_slip_wheel % 2) ? 'R' : 'L', r->max_slip_wheel / 2 + 1);
     printf("%slat_acc_cog_g=%.4f\n", prefix, r->lat_acc_cog_g);
     printf("%slat_acc_body_g=%.4f\n", prefix, r->lat_acc_body_g);
     printf("%sroll_deg=%.4f\n", prefix, r->roll_deg);
+    printf("%syaw_rate_dps=%.4f\n", prefix, r->yaw_rate_dps);
+    printf("%smin_fz_n=%.1f\n", prefix, r->min_fz_n);
     printf("%ssteady=%d\n", prefix, r->steady ? 1 : 0);
 }
 
