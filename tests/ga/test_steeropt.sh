@@ -194,3 +194,14 @@ else
 fi
 $SO turn --resume "$T/v" > /dev/null 2> "$T/e4"; rc=$?
 if [ $rc -ne 0 ] && grep -q 'complete' "$T/e4"; then pass resume_of_finished_run_refused; else fail resume_of_finished_run_refused "exit $rc"; fi
+
+# 11. eq. 4.6 (penalty form): 0 < F <= 1 / (0.92 r) for the best individual's radius r
+$SO turn --fitness penalty --pop 6 --max-gen 2 --quiet --out "$T/pen" > "$T/pen.txt" 2> "$T/pen.err"
+rc=$?
+f=$(key "$T/pen.txt" best_fitness); r=$(key "$T/pen.txt" radius_mm)
+if [ $rc -eq 0 ] && [ "$(key "$T/pen.txt" fitness)" = penalty ] && \
+   awk -v f="$f" -v r="$r" 'BEGIN{exit !(f > 0 && f <= 1 / (0.92 * r) * (1 + 1e-9))}'; then
+  pass turn_penalty_fitness_eq_4_6
+else
+  fail turn_penalty_fitness_eq_4_6 "exit $rc, best_fitness $f, radius $r"
+fi
