@@ -9,6 +9,7 @@
 
 #include "ms_dlc.h"
 #include "ms_plots.h"
+#include "ms_report.h"
 #include "ms_tirfile.h"
 #include "ms_trace.h"
 #include "ms_vehfile.h"
@@ -83,14 +84,6 @@ static int parse_num(const char *opt, const char *s, double lo, double hi, const
     }
     *v = x;
     return 0;
-}
-
-static void wheel_name(char *buf, size_t n, int w)
-{
-    if (w < 0)
-        snprintf(buf, n, "-");
-    else
-        snprintf(buf, n, "%c%d", (w & 1) ? 'R' : 'L', (w / 2) % 100 + 1);
 }
 
 int steersim_dlc_main(int argc, char **argv, int single)
@@ -264,54 +257,7 @@ int steersim_dlc_main(int argc, char **argv, int single)
                 ms_dlc_status_name(st), r.simulated_s, r.field, r.rule);
     }
 
-    const ms_course *c = &r.course;
-    char wfz[8], wsl[8];
-    wheel_name(wfz, sizeof wfz, r.min_fz_wheel);
-    wheel_name(wsl, sizeof wsl, r.max_slip_wheel);
-    printf("maneuver=%s\n", single ? "single_lane_change" : "double_lane_change");
-    printf("status=%s\n", st == MS_DLC_OK ? "ok" : ms_dlc_status_name(st));
-    printf("params=%g,%g,%g,%g,%g,%g,%g,%g\n", lp.a1, lp.b1, lp.c1, lp.d1, lp.a2, lp.b2, lp.c2, lp.d2);
-    printf("speed_target_kmh=%.3f\n", o.speed_mps * 3.6);
-    printf("lane_basis=%s\n", o.lane_basis == MS_DLC_BASIS_BODY ? "body" : "track");
-    printf("course_track_B_m=%.4f\ncourse_span_L_m=%.4f\ncourse_W1_m=%.4f\ncourse_W2_m=%.4f\n", c->track_m,
-           c->span_m, c->w1_m, c->w2_m);
-    printf("course_start_m=%.3f\ncourse_end_m=%.3f\n", c->start_x_m, c->end_x_m);
-    printf("cost_sample_interval_s=%.3f\n", MS_DLC_COST_DT_S);
-    printf("cost=%.1f\n", r.cost_mm);
-    printf("fitness=%.1f\n", -r.cost_mm);
-    printf("passed=%d\n", r.passed ? 1 : 0);
-    for (int k = 0; k < MS_COURSE_CORNERS; k++)
-        printf("cost_%s=%.1f\n", ms_course_corner_name(k), r.cost.corner_cost_mm[k]);
-    for (int k = 0; k < c->n_sec; k++)
-        printf("cost_%s=%.1f\n", ms_course_section_name(k), r.cost.section_cost_mm[k]);
-    printf("max_violation_mm=%.1f\n", r.cost.max_violation_mm);
-    printf("max_steer_pct=%.2f\n", r.max_steer_pct);
-    printf("min_speed_kmh=%.3f\nmax_speed_kmh=%.3f\n", r.min_speed_kmh, r.max_speed_kmh);
-    printf("max_throttle_pct=%.2f\nmax_brake_pct=%.2f\n", r.max_throttle_pct, r.max_brake_pct);
-    printf("max_lat_acc_g=%.4f\nmax_lat_acc_body_g=%.4f\n", r.max_lat_acc_g, r.max_lat_acc_body_g);
-    printf("max_yaw_rate_dps=%.3f\n", r.max_yaw_rate_dps);
-    printf("max_roll_deg=%.3f\n", r.max_roll_deg);
-    printf("min_fz_n=%.1f\nmin_fz_wheel=%s\n", r.min_fz_n, wfz);
-    printf("max_slip_deg=%.3f\nmax_slip_wheel=%s\n", r.max_slip_deg, wsl);
-    printf("lift_off=%d\nlifted_mask=0x%04x\n", r.lift_off ? 1 : 0, (unsigned)r.lifted_mask);
-    printf("max_steer_L1_deg=%.3f\nmax_steer_R1_deg=%.3f\n", r.max_front_steer_deg[0], r.max_front_steer_deg[1]);
-    printf("max_rear_steer_deg=%.6f\n", r.max_rear_steer_deg);
-    printf("rear_authority_min=%.4f\nrear_authority_max=%.4f\n", r.min_rear_authority, r.max_rear_authority);
-    printf("core_status=0x%04x\ncore_safe_steps=%ld\n", (unsigned)r.core_status, r.core_safe_steps);
-    printf("final_y_m=%.3f\nfinal_yaw_deg=%.3f\n", r.final_y_m, r.final_yaw_deg);
-    printf("simulated_s=%.3f\n", r.simulated_s);
-
-    printf("\n%s, %.0f km/h: %s (cost %.0f mm)\n", single ? "Single lane change" : "Double lane change",
-           o.speed_mps * 3.6, r.passed ? "PASSED" : "FAILED", r.cost_mm);
-    printf("  %-34s %10.1f %%\n", "max steering (front-left / max)", r.max_steer_pct);
-    printf("  %-34s %10.2f km/h\n", "min speed", r.min_speed_kmh);
-    printf("  %-34s %10.1f %%\n", "max throttle demand", r.max_throttle_pct);
-    printf("  %-34s %10.3f g\n", "max lateral acceleration (CoG)", r.max_lat_acc_g);
-    printf("  %-34s %10.2f deg/s\n", "max yaw rate", r.max_yaw_rate_dps);
-    printf("  %-34s %10.2f deg\n", "max roll", r.max_roll_deg);
-    printf("  %-34s %10.0f N (%s)%s\n", "min tire normal force", r.min_fz_n, wfz, r.lift_off ? " LIFT-OFF" : "");
-    printf("  %-34s %10.2f deg (%s)\n", "max tire slip angle", r.max_slip_deg, wsl);
-    printf("  %-34s %10.4f deg\n", "max rear-axle command (axles 3-4)", r.max_rear_steer_deg);
+    ms_report_dlc(stdout, &o, &lp, &r);
 
     int rc = st == MS_DLC_OK ? 0 : 1;
     char err[300];

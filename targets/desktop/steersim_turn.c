@@ -12,6 +12,7 @@
 
 #include "ms_cfgfile.h"
 #include "ms_plots.h"
+#include "ms_report.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
@@ -62,14 +63,6 @@ static int parse_num(const char *opt, const char *s, double lo, double hi, doubl
     }
     *out = v;
     return 0;
-}
-
-static const char *wheel_label(int i, char *buf, size_t n)
-{
-    if (i < 0 || i >= MS_MAX_WHEELS)
-        return "-";
-    snprintf(buf, n, "%c%c", (i % 2) ? 'R' : 'L', (char)('1' + i / 2));
-    return buf;
 }
 
 int steersim_turn_main(int argc, char **argv)
@@ -222,8 +215,7 @@ int steersim_turn_main(int argc, char **argv)
                     (unsigned)vp.n_axles, nw);
             return 2;
         }
-        static const int32_t orig[8] = { -27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000 };
-        memcpy(mdeg, orig, sizeof orig);
+        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, nw * sizeof mdeg[0]);
     }
 
     ms_trace tr;
@@ -274,46 +266,5 @@ int steersim_turn_main(int argc, char **argv)
     }
     free(buf);
 
-    char wl[16];
-    printf("model=%s\n", ms_model_kind_name(o.model));
-    printf("speed_kmh=%.3f\n", o.speed_mps * 3.6);
-    printf("dt_s=%g\n", o.dt_s);
-    printf("steady=%d\n", r.steady ? 1 : 0);
-    printf("simulated_s=%.3f\n", r.simulated_s);
-    if (!r.steady) {
-        printf("not_steady=%s%s%s%s%s\n", (r.not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
-               (r.not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",
-               (r.not_steady & MS_TURN_NS_SLIP_DRIFT) ? "slip_drift," : "",
-               (r.not_steady & MS_TURN_NS_LIFTOFF) ? "wheel_lift_off," : "",
-               (r.not_steady & MS_TURN_NS_NO_CIRCLE) ? "not_a_circle," : "");
-        printf("radius_half1_mm=%.3f\nradius_half2_mm=%.3f\nmax_speed_dev_mps=%.4f\n", r.radius_half1_mm,
-               r.radius_half2_mm, r.max_speed_dev_mps);
-        if (!allow_unsteady) {
-            fprintf(stderr, "steersim turn: the analysis window is not steady: figures withheld "
-                    "(--allow-unsteady prints them anyway)\n");
-            return 3;
-        }
-    }
-    printf("radius_mm=%.3f\n", r.radius_mm);
-    printf("radius_lsq_mm=%.3f\n", r.radius_lsq_mm);
-    printf("radius_cog_mm=%.3f\n", r.radius_cog_mm);
-    printf("max_slip_deg=%.4f\n", r.max_slip_deg);
-    printf("max_slip_wheel=%s\n", wheel_label(r.max_slip_wheel, wl, sizeof wl));
-    printf("lat_acc_cog_g=%.4f\n", r.lat_acc_cog_g);
-    printf("lat_acc_body_g=%.4f\n", r.lat_acc_body_g);
-    printf("roll_deg=%.4f\n", r.roll_deg);
-    printf("yaw_rate_dps=%.4f\n", r.yaw_rate_dps);
-    printf("min_fz_n=%.1f\n", r.min_fz_n);
-    printf("\n%-34s %14s\n", "steady turn", "value");
-    printf("%-34s %14.1f\n", "curb-to-curb radius, 3-point (mm)", r.radius_mm);
-    printf("%-34s %14.1f\n", "curb-to-curb radius, LSQ (mm)", r.radius_lsq_mm);
-    printf("%-34s %14.1f\n", "CoG path radius (mm)", r.radius_cog_mm);
-    printf("%-34s %14.3f\n", "max |slip| (deg)", r.max_slip_deg);
-    printf("%-34s %14s\n", "  at wheel", wheel_label(r.max_slip_wheel, wl, sizeof wl));
-    printf("%-34s %14.4f\n", "lat. acc. at CoG (g)", r.lat_acc_cog_g);
-    printf("%-34s %14.4f\n", "lat. acc. body-fixed (g)", r.lat_acc_body_g);
-    printf("%-34s %14.3f\n", "roll (deg)", r.roll_deg);
-    printf("%-34s %14.3f\n", "yaw rate (deg/s)", r.yaw_rate_dps);
-    printf("%-34s %14.0f\n", "min tire load (N)", r.min_fz_n);
-    return r.steady ? 0 : 3;
+    return ms_report_turn(stdout, "steersim turn", &o, &r, allow_unsteady != 0);
 }

@@ -35,16 +35,17 @@
 #include <time.h>
 
 #include "linux/ms_hal_linux.h"
+#include "ms_cfgfile.h"
 #include "ms_dlc.h"
 #include "ms_e2e.h"
 #include "ms_proto.h"
+#include "ms_report.h"
 #include "ms_steer.h"
 #include "ms_steer_provider.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
 #include "ms_vehicle.h"
-#include "steerplant_report.h"
 
 typedef enum { MODE_LOCKSTEP, MODE_REALTIME, MODE_LOCAL } plant_mode;
 
@@ -612,8 +613,9 @@ int main(int argc, char **argv)
      * steerd has its own (give it the same --angles). */
     ms_steer_cfg cfg;
     ms_cfg_result cres;
-    const int32_t *mdeg = n_angles ? angles : (is_turn ? NULL : ms_dlc_default_angles_mdeg);
-    if (plant_steer_cfg(vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
+    const int32_t *mdeg =
+        n_angles ? angles : (is_turn ? ms_maxangles_original.thesis_mdeg : ms_dlc_default_angles_mdeg);
+    if (ms_turn_steer_cfg(vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
         fprintf(stderr, "steerplant: --angles: %s (%s)\n", ms_config_error_name(cres.code), cres.field);
         return 2;
     }
@@ -653,7 +655,7 @@ int main(int argc, char **argv)
         } else {
             if (st != MS_TURN_OK)
                 fprintf(stderr, "steerplant turn: %s (%s)\n", ms_turn_status_name(st), res.field ? res.field : "-");
-            rc = st == MS_TURN_OK ? plant_print_turn(stdout, &o, &res, allow_unsteady) : 1;
+            rc = st == MS_TURN_OK ? ms_report_turn(stdout, "steerplant turn", &o, &res, allow_unsteady) : 1;
         }
     } else {
         ms_dlc_opts o;
@@ -667,7 +669,7 @@ int main(int argc, char **argv)
         p.period_us = o.steer_period_us;
         ms_lane_params lp;
         if (n_lane) ms_lane_params_from_array(&lp, lane);
-        else plant_default_lane(&lp, is_slc);
+        else lp = is_slc ? ms_lane_params_example_single : ms_lane_params_example;  /* steersim's */
         ms_lane_check why;
         if (!ms_lane_params_validate(&lp, o.single, &why)) {
             fprintf(stderr, "steerplant %s: --params: %s: %s\n", cmd, ms_lane_param_name(why.param), why.rule);
@@ -683,7 +685,7 @@ int main(int argc, char **argv)
             if (st != MS_DLC_OK)
                 fprintf(stderr, "steerplant %s: %s at t = %.3f s (figures below cover the part simulated)\n", cmd,
                         ms_dlc_status_name(st), res.simulated_s);
-            plant_print_dlc(stdout, &o, &lp, &res);
+            ms_report_dlc(stdout, &o, &lp, &res);
             rc = st == MS_DLC_OK ? 0 : 1;
         }
     }

@@ -1,31 +1,17 @@
-/* steerplant_report.c - see steerplant_report.h. */
-#include "steerplant_report.h"
+/* ms_report.c - see ms_report.h. */
+#include "ms_report.h"
 
-const int32_t plant_original_mdeg[8] = { -27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000 };
-
-ms_cfg_error plant_steer_cfg(const ms_vehicle_params *vp, const int32_t *thesis_mdeg,
-                             ms_steer_cfg *cfg, ms_cfg_result *cres)
+const char *ms_report_wheel_name(int w, char *buf, size_t n)
 {
-    return ms_turn_steer_cfg(vp, thesis_mdeg ? thesis_mdeg : plant_original_mdeg, cfg, cres);
-}
-
-void plant_default_lane(ms_lane_params *lp, bool single)
-{
-    /* steersim's defaults (targets/desktop/steersim_dlc.c). */
-    *lp = single ? ms_lane_params_example_single : ms_lane_params_example;
-}
-
-static const char *wheel_label(int i, char *buf, size_t n)
-{
-    if (i < 0 || i >= MS_MAX_WHEELS)
-        return "-";
-    snprintf(buf, n, "%c%c", (i % 2) ? 'R' : 'L', (char)('1' + i / 2));
+    if (w < 0 || w >= MS_MAX_WHEELS)
+        snprintf(buf, n, "-");
+    else
+        snprintf(buf, n, "%c%d", (w & 1) ? 'R' : 'L', w / 2 + 1);
     return buf;
 }
 
-/* The key=value lines and the table of `steersim turn` (same keys, same formats).
- * Returns the exit status steersim would give (0 ok, 3 not steady). */
-int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r, bool allow_unsteady)
+int ms_report_turn(FILE *o, const char *prog, const ms_turn_opts *opts, const ms_turn_result *r,
+                   bool allow_unsteady)
 {
     char wl[16];
     fprintf(o, "model=%s\n", ms_model_kind_name(opts->model));
@@ -42,8 +28,8 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
         fprintf(o, "radius_half1_mm=%.3f\nradius_half2_mm=%.3f\nmax_speed_dev_mps=%.4f\n", r->radius_half1_mm,
                 r->radius_half2_mm, r->max_speed_dev_mps);
         if (!allow_unsteady) {
-            fprintf(stderr, "steerplant turn: the analysis window is not steady: figures withheld "
-                            "(--allow-unsteady prints them anyway)\n");
+            fprintf(stderr, "%s: the analysis window is not steady: figures withheld "
+                            "(--allow-unsteady prints them anyway)\n", prog);
             return 3;
         }
     }
@@ -51,7 +37,7 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
     fprintf(o, "radius_lsq_mm=%.3f\n", r->radius_lsq_mm);
     fprintf(o, "radius_cog_mm=%.3f\n", r->radius_cog_mm);
     fprintf(o, "max_slip_deg=%.4f\n", r->max_slip_deg);
-    fprintf(o, "max_slip_wheel=%s\n", wheel_label(r->max_slip_wheel, wl, sizeof wl));
+    fprintf(o, "max_slip_wheel=%s\n", ms_report_wheel_name(r->max_slip_wheel, wl, sizeof wl));
     fprintf(o, "lat_acc_cog_g=%.4f\n", r->lat_acc_cog_g);
     fprintf(o, "lat_acc_body_g=%.4f\n", r->lat_acc_body_g);
     fprintf(o, "roll_deg=%.4f\n", r->roll_deg);
@@ -62,7 +48,7 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
     fprintf(o, "%-34s %14.1f\n", "curb-to-curb radius, LSQ (mm)", r->radius_lsq_mm);
     fprintf(o, "%-34s %14.1f\n", "CoG path radius (mm)", r->radius_cog_mm);
     fprintf(o, "%-34s %14.3f\n", "max |slip| (deg)", r->max_slip_deg);
-    fprintf(o, "%-34s %14s\n", "  at wheel", wheel_label(r->max_slip_wheel, wl, sizeof wl));
+    fprintf(o, "%-34s %14s\n", "  at wheel", ms_report_wheel_name(r->max_slip_wheel, wl, sizeof wl));
     fprintf(o, "%-34s %14.4f\n", "lat. acc. at CoG (g)", r->lat_acc_cog_g);
     fprintf(o, "%-34s %14.4f\n", "lat. acc. body-fixed (g)", r->lat_acc_body_g);
     fprintf(o, "%-34s %14.3f\n", "roll (deg)", r->roll_deg);
@@ -71,21 +57,12 @@ int plant_print_turn(FILE *o, const ms_turn_opts *opts, const ms_turn_result *r,
     return r->steady ? 0 : 3;
 }
 
-static void wheel_name(char *buf, size_t n, int w)
-{
-    if (w < 0)
-        snprintf(buf, n, "-");
-    else
-        snprintf(buf, n, "%c%d", (w & 1) ? 'R' : 'L', (w / 2) % 100 + 1);
-}
-
-/* The key=value lines and the table of `steersim dlc|slc` (same keys, same formats). */
-void plant_print_dlc(FILE *o, const ms_dlc_opts *opts, const ms_lane_params *lp, const ms_dlc_result *r)
+void ms_report_dlc(FILE *o, const ms_dlc_opts *opts, const ms_lane_params *lp, const ms_dlc_result *r)
 {
     const ms_course *c = &r->course;
     char wfz[8], wsl[8];
-    wheel_name(wfz, sizeof wfz, r->min_fz_wheel);
-    wheel_name(wsl, sizeof wsl, r->max_slip_wheel);
+    ms_report_wheel_name(r->min_fz_wheel, wfz, sizeof wfz);
+    ms_report_wheel_name(r->max_slip_wheel, wsl, sizeof wsl);
     bool single = opts->single;
     fprintf(o, "maneuver=%s\n", single ? "single_lane_change" : "double_lane_change");
     fprintf(o, "status=%s\n", r->status == MS_DLC_OK ? "ok" : ms_dlc_status_name(r->status));
