@@ -10,7 +10,7 @@ $(BUILD)/tests/test_course: $(call obj,tests/maneuver/test_course.c sim/ms_cours
 	$(LINK)
 $(BUILD)/tests/test_lanefn: $(call obj,tests/maneuver/test_lanefn.c sim/ms_lanefn.c)
 	$(LINK)
-$(BUILD)/tests/test_svg: $(call obj,tests/maneuver/test_svg.c sim/ms_svg.c)
+$(BUILD)/tests/test_svg: $(call obj,tests/maneuver/test_svg.c sim/ms_svg.c sim/ms_atomic_file.c)
 	$(LINK)
 
 # The runner tests need the whole model and steering core.

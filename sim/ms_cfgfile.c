@@ -1,6 +1,8 @@
 /* ms_cfgfile.c - steering-configuration file reader/writer (format in ms_cfgfile.h). */
 #include "ms_cfgfile.h"
 
+#include "ms_atomic_file.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -8,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 const ms_maxangles ms_maxangles_original = {
     4, {-27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000}};
@@ -166,15 +167,14 @@ int ms_cfgfile_load(const char *path, ms_maxangles *out, char *err, size_t err_l
 
 int ms_cfgfile_write(const char *path, const ms_maxangles *a, const char *extra_lines)
 {
-    char tmp[4096];
-    if (a->n_axles < 1 || a->n_axles > MS_MAX_AXLES ||
-        snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
+    if (a->n_axles < 1 || a->n_axles > MS_MAX_AXLES) {
         errno = EINVAL;
         return -1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f)
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, path) != 0)
         return -1;
+    FILE *f = af.f;
     fprintf(f, "# multisteer steering configuration: maximum wheel angles for a left turn,\n"
                "# thesis signs (front axles negative), degrees.  Read by steersim --config.\n"
                "format = multisteer-maxangles 1\naxles = %u\n",
@@ -188,16 +188,7 @@ int ms_cfgfile_write(const char *path, const ms_maxangles *a, const char *extra_
             fprintf(f, "%c%d = %s%d.%03d\n", side ? 'R' : 'L', k + 1, m < 0 ? "-" : "", (int)(am / 1000),
                     (int)(am % 1000));
         }
-    int bad = ferror(f);
-    if (fclose(f) != 0)
-        bad = 1;
-    if (bad || rename(tmp, path) != 0) {
-        const int e = errno;
-        unlink(tmp);
-        errno = e ? e : EIO;
-        return -1;
-    }
-    return 0;
+    return ms_atomic_commit(&af);
 }
 
 void ms_maxangles_to_deg(const ms_maxangles *a, double *deg)

@@ -1,28 +1,28 @@
 /* ms_ckpt.c - GA checkpoint writer and reader (format in ms_ckpt.h). */
 #include "ms_ckpt.h"
 
+#include "ms_atomic_file.h"
+
 #include <errno.h>
-#include <fcntl.h>
 #include <inttypes.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #define MAGIC "multisteer-ga-checkpoint"
 
 int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
                   const ms_ckpt_kv *extra, uint32_t n_extra)
 {
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp || n_extra > MS_CKPT_MAX_EXTRA) {
+    if (n_extra > MS_CKPT_MAX_EXTRA) {
         errno = EINVAL;
         return -1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f)
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, path) != 0)
         return -1;
+    FILE *f = af.f;
     const ms_ga_settings *s = &ga->set;
     const uint32_t P = s->pop, n = ga->prob.n_genes;
     fprintf(f, "%s %d\n", MAGIC, MS_CKPT_VERSION);
@@ -58,20 +58,7 @@ int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
         fputc('\n', f);
     }
     fprintf(f, "end\n");
-    int bad = ferror(f);
-    if (fflush(f) != 0)
-        bad = 1;
-    if (!bad && fsync(fileno(f)) != 0)
-        bad = 1;
-    if (fclose(f) != 0)
-        bad = 1;
-    if (bad || rename(tmp, path) != 0) {
-        const int e = errno;
-        unlink(tmp);
-        errno = e ? e : EIO;
-        return -1;
-    }
-    return 0;
+    return ms_atomic_commit(&af);
 }
 
 static void errf(char *err, size_t len, const char *fmt, ...)

@@ -188,7 +188,7 @@ int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *r
     const int height = (int)(50 + top_h + 90 + TIME_PANELS_HEIGHT);
     ms_svg s;
     if (!ms_svg_open(&s, path, 1200, height, title)) {
-        snprintf(err, errlen, "%s: cannot create %s.tmp", path, path);
+        snprintf(err, errlen, "%s: cannot create its temp file", path);
         return -1;
     }
     cols c = { .len = tr->n };
@@ -293,7 +293,7 @@ int ms_plot_turn_svg(const char *path, const ms_trace *tr, const ms_turn_result 
     const int height = (int)(50 + top + 90 + TIME_PANELS_HEIGHT);
     ms_svg s;
     if (!ms_svg_open(&s, path, 1200, height, title)) {
-        snprintf(err, errlen, "%s: cannot create %s.tmp", path, path);
+        snprintf(err, errlen, "%s: cannot create its temp file", path);
         return -1;
     }
     size_t n = tr->n;

@@ -50,13 +50,11 @@ bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const
         s->failed = true;
         return false;
     }
-    copy_str(s->path, sizeof s->path, path);
-    snprintf(s->tmp, sizeof s->tmp, "%s.tmp", path);
-    s->f = fopen(s->tmp, "w");
-    if (!s->f) {
+    if (ms_atomic_open(&s->file, path) != 0) {
         s->failed = true;
         return false;
     }
+    s->f = s->file.f;
     out(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     out(s, "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%d\" height=\"%d\" "
            "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n",
@@ -79,17 +77,12 @@ bool ms_svg_close(ms_svg *s)
         return false;
     end_panel(s);
     out(s, "</svg>\n");
-    if (fflush(s->f) != 0)
-        s->failed = true;
-    if (fclose(s->f) != 0)
-        s->failed = true;
     s->f = NULL;
     if (s->failed) {
-        remove(s->tmp);
+        ms_atomic_abort(&s->file);
         return false;
     }
-    if (rename(s->tmp, s->path) != 0) {
-        remove(s->tmp);
+    if (ms_atomic_commit(&s->file) != 0) {
         s->failed = true;
         return false;
     }
@@ -99,9 +92,8 @@ bool ms_svg_close(ms_svg *s)
 void ms_svg_abort(ms_svg *s)
 {
     if (s->f) {
-        fclose(s->f);
         s->f = NULL;
-        remove(s->tmp);
+        ms_atomic_abort(&s->file);
     }
     s->failed = true;
 }

@@ -7,8 +7,8 @@
  * line), filled bands, markers, circles, text.  Each series with a label gets
  * a legend entry; ms_svg_legend() draws the current panel's legend.
  *
- * The file is written to "<path>.tmp" and renamed onto <path> by
- * ms_svg_close(), so a reader never sees a half-written plot.  Errors are
+ * The file is written to a temp file next to <path> (ms_atomic_file.h) and
+ * renamed onto <path> by ms_svg_close(), so a reader never sees a half-written plot.  Errors are
  * sticky: after the first failed write every call is a no-op and
  * ms_svg_close() reports the failure (and removes the temp file).
  */
@@ -18,6 +18,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdio.h>
+
+#include "ms_atomic_file.h"
 
 #define MS_SVG_PATH_MAX 512
 #define MS_SVG_LEGEND_MAX 16
@@ -33,9 +35,8 @@ typedef struct {
 } ms_svg_leg;
 
 typedef struct {
-    FILE *f;
-    char path[MS_SVG_PATH_MAX];
-    char tmp[MS_SVG_PATH_MAX + 8];
+    FILE *f;                /* == file.f while open */
+    ms_atomic_file file;
     bool failed;
     int n_panels;
     /* current panel: pixel rectangle and data rectangle */
@@ -45,7 +46,7 @@ typedef struct {
     ms_svg_leg leg[MS_SVG_LEGEND_MAX];
 } ms_svg;
 
-/* Create <path>.tmp and write the document header (width x height px, a title); false on failure. */
+/* Create the temp file for path and write the document header (width x height px, a title); false on failure. */
 bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const char *title);
 
 /* Finish the document and rename it onto its path; false if any write failed (temp file removed). */

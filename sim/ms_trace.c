@@ -1,10 +1,11 @@
 /* ms_trace.c - time-series recorder and CSV writer, see ms_trace.h. */
 #include "ms_trace.h"
 
+#include "ms_atomic_file.h"
+
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 void ms_trace_init(ms_trace *tr, ms_trace_sample *buf, size_t capacity, double interval_s, uint8_t n_axles)
 {
@@ -72,17 +73,12 @@ static const char *const wheel_name[MS_MAX_WHEELS] = {
 
 int ms_trace_write_csv(const ms_trace *tr, const char *path, char *err, size_t errlen)
 {
-    char tmp[4096];
-    int nt = snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    if (nt < 0 || (size_t)nt >= sizeof tmp) {
-        snprintf(err, errlen, "%s: path too long", path);
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, path) != 0) {
+        snprintf(err, errlen, "%s: cannot create: %s", path, strerror(errno));
         return -1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot create: %s", tmp, strerror(errno));
-        return -1;
-    }
+    FILE *f = af.f;
     const unsigned nw = 2u * tr->n_axles;
     fprintf(f, "t_s,x_m,y_m,yaw_deg,fl_x_m,fl_y_m,fr_x_m,fr_y_m,rl_x_m,rl_y_m,rr_x_m,rr_y_m,"
                "curb_l_x_m,curb_l_y_m,curb_r_x_m,curb_r_y_m,speed_mps,yaw_rate_dps,roll_deg,"
@@ -117,15 +113,8 @@ int ms_trace_write_csv(const ms_trace *tr, const char *path, char *err, size_t e
             fprintf(f, ",%.2f", s->fz_n[i]);
         fprintf(f, ",%u\n", (unsigned)s->lifted);
     }
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        snprintf(err, errlen, "%s: write failed", tmp);
-        remove(tmp);
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        snprintf(err, errlen, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-        remove(tmp);
+    if (ms_atomic_commit(&af) != 0) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
         return -1;
     }
     return 0;

@@ -1,13 +1,14 @@
 /* ms_vehfile.c - vehicle parameter files, see ms_vehfile.h. */
 #include "ms_vehfile.h"
 
+#include "ms_atomic_file.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <unistd.h>
 
 #include "ms_tirfile.h"
 
@@ -319,17 +320,12 @@ int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t er
 int ms_vehfile_write(const char *path, const ms_vehicle_params *p, const char *tire_file,
                      char *err, size_t errlen)
 {
-    char tmp[4096];
-    int nt = snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    if (nt < 0 || (size_t)nt >= sizeof tmp) {
-        snprintf(err, errlen, "%s: path too long", path);
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, path) != 0) {
+        snprintf(err, errlen, "%s: cannot create: %s", path, strerror(errno));
         return -1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot create: %s", tmp, strerror(errno));
-        return -1;
-    }
+    FILE *f = af.f;
     fprintf(f, "# multisteer vehicle file (keys: docs/model.md)\n[vehicle]\nn_axles = %u\n", (unsigned)p->n_axles);
     for (size_t i = 0; i < N_VEH; i++)
         fprintf(f, "%s = %.17g\n", veh_keys[i].key,
@@ -342,15 +338,8 @@ int ms_vehfile_write(const char *path, const ms_vehicle_params *p, const char *t
     }
     if (tire_file)
         fprintf(f, "\n[tire]\nfile = %s\n", tire_file);
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        remove(tmp);
-        snprintf(err, errlen, "%s: write failed", tmp);
-        return -1;
-    }
-    if (rename(tmp, path) != 0) {
-        snprintf(err, errlen, "%s: cannot rename to %s: %s", tmp, path, strerror(errno));
-        remove(tmp);
+    if (ms_atomic_commit(&af) != 0) {
+        snprintf(err, errlen, "%s: write failed: %s", path, strerror(errno));
         return -1;
     }
     return 0;

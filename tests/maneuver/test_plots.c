@@ -6,6 +6,7 @@
 
 #include "ms_plots.h"
 #include "ms_test.h"
+#include "ms_test_files.h"
 
 static char dir[64];
 
@@ -99,10 +100,7 @@ static void test_dlc_plot_marks_violations(void)
     const ms_lane_params straight = { 0, 3.25, 0, 3.8, 0, 5.3, 0, 6.0 };
     ms_dlc_result r;
     MS_CHECK_EQ_INT(run_dlc_plot(&straight, MS_DLC_BASIS_BODY, path, &r), 0);
-    char tmp[140];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    struct stat st;
-    MS_CHECK(stat(tmp, &st) != 0);
+    MS_CHECK_EQ_INT(ms_test_temp_files(path), 0);
     char *b = slurp(path);
     MS_CHECK(b != NULL);
     if (!b)

@@ -6,6 +6,7 @@
 
 #include "ms_svg.h"
 #include "ms_test.h"
+#include "ms_test_files.h"
 
 static char dir[64];
 
@@ -107,12 +108,11 @@ static void write_demo(const char *path)
 
 static void test_document(void)
 {
-    char path[128], tmp[140];
+    char path[128];
     snprintf(path, sizeof path, "%s/demo.svg", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
     write_demo(path);
     MS_CHECK(file_exists(path));
-    MS_CHECK(!file_exists(tmp));   /* renamed, not left behind */
+    MS_CHECK_EQ_INT(ms_test_temp_files(path), 0);   /* renamed, not left behind */
     char *b = slurp(path);
     MS_CHECK(b != NULL);
     if (!b)

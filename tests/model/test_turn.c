@@ -8,6 +8,7 @@
 
 #include "ms_circle.h"
 #include "ms_test.h"
+#include "ms_test_files.h"
 #include "ms_trace.h"
 #include "ms_turn.h"
 
@@ -114,9 +115,7 @@ static void test_trace_csv(void)
         fclose(f);
         MS_CHECK_EQ_INT(rows, 30);
     }
-    char tmp[300];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    MS_CHECK(access(tmp, F_OK) != 0);
+    MS_CHECK_EQ_INT(ms_test_temp_files(path), 0);
     remove(path);
     MS_CHECK(ms_trace_write_csv(&tr, "/nonexistent-dir/x.csv", err, sizeof err) == -1);
     MS_CHECK(strstr(err, "nonexistent") != NULL);
