@@ -80,9 +80,15 @@ bench: programs $(BENCHES)
 
 check: $(CHECKS)
 
+# Every C directory (product, programs, tools and tests).  One suppression that
+# cannot be inline yet: tests/ga/test_ga.c (another engineer's file, to be made
+# inline there) reads seen[j] only for j < n, all written: a false uninitvar.
+CPPCHECK_DIRS := core hal sim targets tools tests
+CPPCHECK_CMD := cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability \
+  --std=c11 --inline-suppr --suppress=uninitvar:tests/ga/test_ga.c \
+  -Icore -Ihal -Isim -Itests -Itools -Itargets/ecu $(CPPCHECK_DIRS)
 cppcheck:
-	cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability \
-	  --std=c11 --inline-suppr -Icore -Ihal -Isim core hal sim targets/linux targets/desktop
+	$(CPPCHECK_CMD)
 
 clean:
 	rm -rf build

@@ -93,7 +93,10 @@ int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, cha
 {
     unsigned char seen[N_TIR_KEYS];
     memset(seen, 0, sizeof seen);
-    ms_tire_params t = *tp;
+    /* Every field has a required key (checked below), so start from zeros
+     * rather than *tp: callers may pass an uninitialised struct (output only). */
+    ms_tire_params t;
+    memset(&t, 0, sizeof t);
     char line[1024];
     unsigned lineno = 0;
     const char *p = text;

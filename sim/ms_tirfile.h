@@ -16,7 +16,7 @@
 /* Load a .tir file into *tp.  Returns 0, or -1 with "file:line: why" in err. */
 int ms_tirfile_load(const char *path, ms_tire_params *tp, char *err, size_t errlen);
 
-/* Parse .tir text (name used in messages). */
+/* Parse .tir text (name used in messages) into *tp (output only, written on success). */
 int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, char *err, size_t errlen);
 
 /* Set one coefficient by its .tir key (case-insensitive, e.g. "LKY"); -1 when unknown. */

@@ -203,6 +203,8 @@ static void test_error_names(void)
     for (int a = MS_CFG_OK; a <= MS_CFG_E_NULL; a++) {
         const char *na = ms_config_error_name((ms_cfg_error)a);
         MS_CHECK(na && na[0]);
+        if (!na)
+            continue;
         MS_CHECK(strcmp(na, "unknown error") != 0);
         for (int b = a + 1; b <= MS_CFG_E_NULL; b++)
             MS_CHECK_MSG(strcmp(na, ms_config_error_name((ms_cfg_error)b)) != 0, "codes %d and %d share a name", a, b);

@@ -1,5 +1,6 @@
 /* bench_dlc.c - wall time of one lane-change evaluation (median of repeated runs),
  * full 20 s and with the GA's early stop; key=value lines for `make bench`. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -22,6 +23,8 @@ static int cmp(const void *a, const void *b)
 static double median_ms(const ms_dlc_opts *o, int n)
 {
     double t[64];
+    if (n < 1 || n > (int)(sizeof t / sizeof t[0]))
+        return NAN;
     ms_dlc_result r;
     for (int i = 0; i < n; i++) {
         double t0 = now_s();

@@ -53,6 +53,7 @@ static void test_straight_line(void)
             MS_CHECK(ms_model_init(&m, (ms_model_kind)kind, &ms_vehicle_ref8x8, &ic, &e) == MS_VEH_OK);
             ms_real steer[MS_MAX_WHEELS] = { 0 };
             ms_vehicle_out o;
+            memset(&o, 0, sizeof o);
             double dist = 0.0;
             int k = 0;
             while (dist < 100.0 && k < 200000) {

@@ -1,0 +1,6 @@
+# tests/lint: whole-tree checks run by `make test` as script tests.
+#   cppcheck.sh  the Makefile's `make cppcheck` (every C directory) must be clean
+#   cli.sh       every program in PROGRAMS (and the HIL tools) answers --help
+#                with usage and exit 0, and an unknown option with exit 2 and
+#                a message naming it
+TEST_SCRIPTS += tests/lint/cppcheck.sh
