@@ -1,46 +1,107 @@
 /* ms_prob_dlc.c - lane-change GA problem (see ms_prob_dlc.h). */
 #include "ms_prob_dlc.h"
 
+#include <math.h>
 #include <string.h>
 
-static const char *const gene_names[MS_DLC_GENES] = {"a1", "c1", "d1", "a2", "b2", "c2", "d2"};
+static const char *const gene_names[MS_DLC_GENES_MAX] = {"b1", "a1", "c1", "d1", "a2", "b2", "c2", "d2"};
+/* Gene indices of the thesis's layout; with a free b1 every index is one higher and b1 is gene 0. */
 enum { G_A1, G_C1, G_D1, G_A2, G_B2, G_C2, G_D2 };
 
-const char *ms_dlc_gene_name(unsigned k) { return k < MS_DLC_GENES ? gene_names[k] : "?"; }
+const char *ms_dlc_gene_name(unsigned k) { return k < MS_DLC_GENES ? gene_names[k + 1] : "?"; }
 
-bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
-                      const int32_t *angles_mdeg, double b1)
+const char *ms_dlc_gene_name_free_b1(unsigned k) { return k < MS_DLC_GENES_MAX ? gene_names[k] : "?"; }
+
+ms_dlc_ranges ms_dlc_ranges_thesis(void)
+{
+    const ms_dlc_ranges r = {MS_LANE_A_MIN,      MS_LANE_A_MAX,      0.0,
+                             MS_LANE_C_EXTRA_MAX, MS_LANE_D1_GAP_MIN, MS_LANE_D1_GAP_MAX,
+                             MS_LANE_B2_GAP_MIN, MS_LANE_B2_GAP_MAX, MS_LANE_D2_GAP_MIN,
+                             MS_LANE_D2_GAP_MAX};
+    return r;
+}
+
+ms_dlc_ranges ms_dlc_ranges_wide(void)
+{
+    /* amplitudes: the thesis's [3, 4.2] deg gives at most ~11 % of L1's 29 deg at the first peak;
+     * a down to 1.5 lets small corrections through and up to 8 gives up to ~30 % steering.
+     * c - a from -1: the counter-steer may be smaller than the first peak.  Gaps: d1 - b1 up to
+     * 1.5 s, b2 - d1 from 0.5 s (the return may start sooner), d2 - b2 from 0.2 s. */
+    const ms_dlc_ranges r = {1.5, 8.0, -1.0, 2.0, 0.15, 1.5, 0.5, 2.5, 0.2, 1.5};
+    return r;
+}
+
+static bool ranges_ok(const ms_dlc_ranges *r)
+{
+    const double v[10] = {r->a_min,      r->a_max,      r->c_extra_min, r->c_extra_max, r->d1_gap_min,
+                          r->d1_gap_max, r->b2_gap_min, r->b2_gap_max,  r->d2_gap_min,  r->d2_gap_max};
+    for (int k = 0; k < 10; k++)
+        if (!isfinite(v[k]))
+            return false;
+    for (int k = 0; k < 10; k += 2)
+        if (!(v[k] <= v[k + 1]))
+            return false;
+    /* every c = a + extra must stay an allowed amplitude */
+    return r->a_min >= 0.0 && r->a_max <= MS_LANE_AMP_MAX_DEG && r->a_min + r->c_extra_min >= 0.0 &&
+           r->a_max + r->c_extra_max <= MS_LANE_AMP_MAX_DEG && r->d1_gap_min >= 0.0 && r->b2_gap_min >= 0.0 &&
+           r->d2_gap_min >= 0.0;
+}
+
+bool ms_prob_dlc_init_ex(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
+                         const int32_t *angles_mdeg, double b1, bool free_b1, double b1_lo, double b1_hi,
+                         const ms_dlc_ranges *ranges)
 {
     memset(d, 0, sizeof *d);
-    if (!vp || vp->n_axles != 4 || !(b1 >= 0.5 && b1 <= 10.0))
+    const ms_dlc_ranges r = ranges ? *ranges : ms_dlc_ranges_thesis();
+    if (!vp || vp->n_axles != 4 || !(b1 >= 0.5 && b1 <= 10.0) || !ranges_ok(&r))
+        return false;
+    if (free_b1 && !(b1_lo >= 0.5 && b1_hi <= 10.0 && b1_lo <= b1_hi))
         return false;
     d->b1 = b1;
+    d->free_b1 = free_b1;
+    d->b1_lo = free_b1 ? b1_lo : b1;
+    d->b1_hi = free_b1 ? b1_hi : b1;
+    d->r = r;
+    d->n_genes = free_b1 ? MS_DLC_GENES_MAX : MS_DLC_GENES;
     d->vp = vp;
     d->opts = *o;
     memcpy(d->angles_mdeg, angles_mdeg ? angles_mdeg : ms_dlc_default_angles_mdeg, sizeof d->angles_mdeg);
-    d->lo[G_A1] = MS_LANE_A_MIN;
-    d->hi[G_A1] = MS_LANE_A_MAX;
-    d->lo[G_C1] = MS_LANE_A_MIN;
-    d->hi[G_C1] = MS_LANE_A_MAX + MS_LANE_C_EXTRA_MAX;
-    d->lo[G_D1] = b1 + MS_LANE_D1_GAP_MIN;
-    d->hi[G_D1] = b1 + MS_LANE_D1_GAP_MAX;
-    d->lo[G_A2] = MS_LANE_A_MIN;
-    d->hi[G_A2] = MS_LANE_A_MAX;
-    d->lo[G_B2] = d->lo[G_D1] + MS_LANE_B2_GAP_MIN;
-    d->hi[G_B2] = d->hi[G_D1] + MS_LANE_B2_GAP_MAX;
-    d->lo[G_C2] = MS_LANE_A_MIN;
-    d->hi[G_C2] = MS_LANE_A_MAX + MS_LANE_C_EXTRA_MAX;
-    d->lo[G_D2] = d->lo[G_B2] + MS_LANE_D2_GAP_MIN;
-    d->hi[G_D2] = d->hi[G_B2] + MS_LANE_D2_GAP_MAX;
-    for (int k = 0; k < MS_DLC_GENES; k++)
+    const unsigned off = free_b1 ? 1u : 0u;
+    double *lo = d->lo + off, *hi = d->hi + off;
+    if (free_b1) {
+        d->lo[0] = b1_lo;
+        d->hi[0] = b1_hi;
+    }
+    lo[G_A1] = r.a_min;
+    hi[G_A1] = r.a_max;
+    lo[G_C1] = r.a_min + r.c_extra_min;
+    hi[G_C1] = r.a_max + r.c_extra_max;
+    lo[G_D1] = d->b1_lo + r.d1_gap_min;
+    hi[G_D1] = d->b1_hi + r.d1_gap_max;
+    lo[G_A2] = r.a_min;
+    hi[G_A2] = r.a_max;
+    lo[G_B2] = lo[G_D1] + r.b2_gap_min;
+    hi[G_B2] = hi[G_D1] + r.b2_gap_max;
+    lo[G_C2] = r.a_min + r.c_extra_min;
+    hi[G_C2] = r.a_max + r.c_extra_max;
+    lo[G_D2] = lo[G_B2] + r.d2_gap_min;
+    hi[G_D2] = hi[G_B2] + r.d2_gap_max;
+    for (unsigned k = 0; k < d->n_genes; k++)
         d->grid[k] = 0.01;
     return true;
 }
 
-void ms_prob_dlc_params(const ms_prob_dlc *d, const double *g, ms_lane_params *lp)
+bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
+                      const int32_t *angles_mdeg, double b1)
 {
+    return ms_prob_dlc_init_ex(d, vp, o, angles_mdeg, b1, false, b1, b1, NULL);
+}
+
+void ms_prob_dlc_params(const ms_prob_dlc *d, const double *genes, ms_lane_params *lp)
+{
+    const double *g = genes + (d->free_b1 ? 1 : 0);
     lp->a1 = g[G_A1];
-    lp->b1 = d->b1;
+    lp->b1 = d->free_b1 ? genes[0] : d->b1;
     lp->c1 = g[G_C1];
     lp->d1 = g[G_D1];
     lp->a2 = g[G_A2];
@@ -49,20 +110,28 @@ void ms_prob_dlc_params(const ms_prob_dlc *d, const double *g, ms_lane_params *l
     lp->d2 = g[G_D2];
 }
 
-/* Gene k by the construction rule from its predecessor in g. */
-static void draw_gene(const ms_prob_dlc *d, ms_rng *rng, double *g, uint32_t k, const ms_ga_problem *p)
+/* Gene k (of d's layout) by the construction rule from its predecessor in genes. */
+static void draw_gene(const ms_prob_dlc *d, ms_rng *rng, double *genes, uint32_t k, const ms_ga_problem *p)
 {
+    const ms_dlc_ranges *r = &d->r;
     double base = 0.0, lo = 0.0, hi = 0.0;
-    switch (k) {
-    case G_A1: case G_A2: base = 0.0; lo = MS_LANE_A_MIN; hi = MS_LANE_A_MAX; break;
-    case G_C1: base = g[G_A1]; lo = 0.0; hi = MS_LANE_C_EXTRA_MAX; break;
-    case G_D1: base = d->b1; lo = MS_LANE_D1_GAP_MIN; hi = MS_LANE_D1_GAP_MAX; break;
-    case G_B2: base = g[G_D1]; lo = MS_LANE_B2_GAP_MIN; hi = MS_LANE_B2_GAP_MAX; break;
-    case G_C2: base = g[G_A2]; lo = 0.0; hi = MS_LANE_C_EXTRA_MAX; break;
-    default: base = g[G_B2]; lo = MS_LANE_D2_GAP_MIN; hi = MS_LANE_D2_GAP_MAX; break;
+    if (d->free_b1 && k == 0) {
+        lo = d->b1_lo;
+        hi = d->b1_hi;
+    } else {
+        const double *g = genes + (d->free_b1 ? 1 : 0);
+        const double b1 = d->free_b1 ? genes[0] : d->b1;
+        switch (k - (d->free_b1 ? 1u : 0u)) {
+        case G_A1: case G_A2: base = 0.0; lo = r->a_min; hi = r->a_max; break;
+        case G_C1: base = g[G_A1]; lo = r->c_extra_min; hi = r->c_extra_max; break;
+        case G_D1: base = b1; lo = r->d1_gap_min; hi = r->d1_gap_max; break;
+        case G_B2: base = g[G_D1]; lo = r->b2_gap_min; hi = r->b2_gap_max; break;
+        case G_C2: base = g[G_A2]; lo = r->c_extra_min; hi = r->c_extra_max; break;
+        default: base = g[G_B2]; lo = r->d2_gap_min; hi = r->d2_gap_max; break;
+        }
     }
     /* U(lo, hi) rounded to 0.01 = a uniform grid point of the shifted range */
-    g[k] = ms_ga_uniform_grid(p, k, rng, base + lo, base + hi);
+    genes[k] = ms_ga_uniform_grid(p, k, rng, base + lo, base + hi);
 }
 
 static void dlc_init(void *ctx, ms_rng *rng, double *g)
@@ -70,7 +139,7 @@ static void dlc_init(void *ctx, ms_rng *rng, double *g)
     ms_prob_dlc *d = ctx;
     ms_ga_problem p;
     ms_prob_dlc_problem(d, &p);
-    for (uint32_t k = 0; k < MS_DLC_GENES; k++)
+    for (uint32_t k = 0; k < d->n_genes; k++)
         draw_gene(d, rng, g, k, &p);
 }
 
@@ -113,13 +182,15 @@ static int dlc_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
 void ms_prob_dlc_problem(ms_prob_dlc *d, ms_ga_problem *p)
 {
     memset(p, 0, sizeof *p);
-    p->n_genes = MS_DLC_GENES;
+    p->n_genes = d->n_genes;
     p->lo = d->lo;
     p->hi = d->hi;
     p->grid = d->grid;
     p->init = dlc_init;
     p->reset_gene = dlc_reset;
     p->eval = dlc_eval;
-    p->station_stride = 3; /* pairs (a1, a2), (c1, b2), (d1, c2) by position; the thesis used single point */
+    /* pairs (a1, a2), (c1, b2), (d1, c2) by position (with a free b1: (b1, a2), (a1, b2), ...);
+     * the thesis used single point */
+    p->station_stride = 3;
     p->ctx = d;
 }

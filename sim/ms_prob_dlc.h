@@ -1,46 +1,88 @@
 /* ms_prob_dlc.h - the lane-change study as a GA problem (METHOD.md 5).
  *
- * 7 genes on a 0.01 grid, order a1, c1, d1, a2, b2, c2, d2 (b1 = 3.25 s
- * fixed).  The thesis's construction rule draws each gene relative to its
- * predecessor: a1 = U(3, 4.2), c1 = a1 + U(0, 1), d1 = b1 + U(0.15, 0.95),
- * a2 = U(3, 4.2), b2 = d1 + U(1.25, 1.75), c2 = a2 + U(0, 1),
- * d2 = b2 + U(0.4, 1.0).  Reset mutation redraws a gene by the same rule from
- * the individual's current predecessor.  The genes' bounds are the union of
- * what the rule can produce (a1 [3, 4.2], c1 [3, 5.2], d1 [3.4, 4.2], ...);
- * crossover may combine genes outside the rule's relative ranges, which the
- * thesis also allowed.  Fitness = -cost (mm): 0 = a clean pass.
+ * Default (the thesis's setup): 7 genes on a 0.01 grid, order a1, c1, d1, a2,
+ * b2, c2, d2 (b1 = 3.25 s fixed).  The thesis's construction rule draws each
+ * gene relative to its predecessor: a1 = U(3, 4.2), c1 = a1 + U(0, 1),
+ * d1 = b1 + U(0.15, 0.95), a2 = U(3, 4.2), b2 = d1 + U(1.25, 1.75),
+ * c2 = a2 + U(0, 1), d2 = b2 + U(0.4, 1.0).  Reset mutation redraws a gene by
+ * the same rule from the individual's current predecessor.  The genes' bounds
+ * are the union of what the rule can produce (a1 [3, 4.2], c1 [3, 5.2], d1
+ * [3.4, 4.2], ...); crossover may combine genes outside the rule's relative
+ * ranges, which the thesis also allowed.  Fitness = -cost (mm): 0 = a clean pass.
+ *
+ * Two options beyond the thesis (docs/optimiser.md, lane-change study), both off
+ * by default: a free b1 (an 8th gene, first in the order, U(b1_lo, b1_hi)) and
+ * other construction ranges (ms_dlc_ranges; ms_dlc_ranges_wide() is the
+ * documented "wide" set).  Relative rules stay relative: d1 = b1 + U(...) uses
+ * the individual's own b1 when it is a gene.
  */
 #ifndef MS_PROB_DLC_H
 #define MS_PROB_DLC_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "ms_dlc.h"
 #include "ms_ga.h"
 #include "ms_vehicle.h"
 
-#define MS_DLC_GENES 7
+#define MS_DLC_GENES 7     /* the thesis's gene count (b1 fixed) */
+#define MS_DLC_GENES_MAX 8 /* with a free b1 */
+
+/* The free b1's default range (s): the course starts 1.9 s into the run at 80 km/h; the
+ * thesis's 3.25 s is inside. */
+#define MS_DLC_B1_FREE_LO 1.5
+#define MS_DLC_B1_FREE_HI 3.5
+
+/* Construction ranges (deg, s): a = U(a_min, a_max), c = a + U(c_extra_min, c_extra_max),
+ * d1 = b1 + U(d1_gap_min, d1_gap_max), b2 = d1 + U(b2_gap_...), d2 = b2 + U(d2_gap_...). */
+typedef struct {
+    double a_min, a_max, c_extra_min, c_extra_max;
+    double d1_gap_min, d1_gap_max, b2_gap_min, b2_gap_max, d2_gap_min, d2_gap_max;
+} ms_dlc_ranges;
+
+/* The thesis's ranges (METHOD.md 5, the MS_LANE_* constants). */
+ms_dlc_ranges ms_dlc_ranges_thesis(void);
+
+/* The "wide" ranges: a U(1.5, 8), c - a U(-1, 2), d1 - b1 U(0.15, 1.5), b2 - d1 U(0.5, 2.5),
+ * d2 - b2 U(0.2, 1.5) (docs/optimiser.md gives the reasons). */
+ms_dlc_ranges ms_dlc_ranges_wide(void);
 
 typedef struct {
     const ms_vehicle_params *vp;
     ms_dlc_opts opts;
     int32_t angles_mdeg[8];       /* thesis-sign maximum angles L1..L4, R1..R4 */
-    double b1;                    /* the fixed first-peak time (s); MS_LANE_B1_FIXED_S unless changed */
-    double lo[MS_DLC_GENES], hi[MS_DLC_GENES], grid[MS_DLC_GENES];
+    double b1;                    /* the fixed first-peak time (s); unused when free_b1 */
+    bool free_b1;                 /* b1 is gene 0, U(b1_lo, b1_hi) */
+    double b1_lo, b1_hi;
+    ms_dlc_ranges r;
+    unsigned n_genes;             /* MS_DLC_GENES, or MS_DLC_GENES_MAX with free_b1 */
+    double lo[MS_DLC_GENES_MAX], hi[MS_DLC_GENES_MAX], grid[MS_DLC_GENES_MAX];
 } ms_prob_dlc;
 
-/* Static gene names "a1", "c1", "d1", "a2", "b2", "c2", "d2". */
+/* Static gene names of the thesis's 7 genes "a1", "c1", "d1", "a2", "b2", "c2", "d2". */
 const char *ms_dlc_gene_name(unsigned k);
 
-/* Set up for these maximum angles (NULL = ms_dlc_default_angles_mdeg) and fixed b1 (s, the thesis
- * 3.25; the relative gene rules follow it); false if vp has not 4 axles or b1 is outside [0.5, 10]. */
+/* Static gene names with a free b1: "b1", "a1", "c1", "d1", "a2", "b2", "c2", "d2". */
+const char *ms_dlc_gene_name_free_b1(unsigned k);
+
+/* Set up the thesis's problem for these maximum angles (NULL = ms_dlc_default_angles_mdeg) and fixed
+ * b1 (s, the thesis 3.25; the relative gene rules follow it); false if vp has not 4 axles or b1 is
+ * outside [0.5, 10]. */
 bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
                       const int32_t *angles_mdeg, double b1);
+
+/* As ms_prob_dlc_init, then b1 free in [b1_lo, b1_hi] (when free_b1) and these construction ranges
+ * (NULL = the thesis's); false also if b1_lo/b1_hi are outside [0.5, 10] or reversed, or a range is
+ * reversed, non-finite, an amplitude outside [0, 20] or a gap negative. */
+bool ms_prob_dlc_init_ex(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
+                         const int32_t *angles_mdeg, double b1, bool free_b1, double b1_lo, double b1_hi,
+                         const ms_dlc_ranges *ranges);
 
 /* Fill the GA problem description (hooks bound to d). */
 void ms_prob_dlc_problem(ms_prob_dlc *d, ms_ga_problem *p);
 
-/* Genes to the eq. 5.1 parameters (b1 = d->b1). */
+/* Genes to the eq. 5.1 parameters (b1 = d->b1 unless free). */
 void ms_prob_dlc_params(const ms_prob_dlc *d, const double *genes, ms_lane_params *lp);
 
 /* Run the lane change for these genes (trace may be NULL); returns the status. */

@@ -948,6 +948,25 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     return rc;
 }
 
+/* "LO,HI" for --b1-range: both in [0.5, 10] s, LO <= HI. */
+static int parse_b1_range(const char *opt, const char *s, double *lo, double *hi)
+{
+    char buf[128];
+    if (!s || strlen(s) >= sizeof buf || !strchr(s, ','))
+        return bad_value(opt, s, "LO,HI with 0.5 <= LO <= HI <= 10 (s)");
+    strcpy(buf, s);
+    char *comma = strchr(buf, ',');
+    *comma = '\0';
+    double l, h;
+    if (parse_f(opt, buf, 0.5, 10.0, &l) || parse_f(opt, comma + 1, 0.5, 10.0, &h))
+        return USAGE_ERR;
+    if (l > h)
+        return bad_value(opt, s, "LO <= HI");
+    *lo = l;
+    *hi = h;
+    return 0;
+}
+
 static int cmd_dlc(int argc, char **argv)
 {
     common_opts c;
@@ -959,6 +978,8 @@ static int cmd_dlc(int argc, char **argv)
     int32_t mdeg[8];
     double b1 = MS_LANE_B1_FIXED_S;
     int body_basis = 0;
+    int free_b1 = 0, wide = 0;
+    double b1_lo = MS_DLC_B1_FREE_LO, b1_hi = MS_DLC_B1_FREE_HI;
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
@@ -978,12 +999,35 @@ static int cmd_dlc(int argc, char **argv)
                    "                       construction rules of d1, b2, d2 are relative to it\n"
                    "  --lane-basis NAME    track (METHOD.md, default) or body: B of the lane widths is the\n"
                    "                       track or the body width (docs/maneuvers.md: on the track basis\n"
-                   "                       the built-in 8x8's body overhangs the lanes, no run is clean)\n%s",
+                   "                       the built-in 8x8's body overhangs the lanes, no run is clean)\n"
+                   "Beyond the thesis (off by default; docs/optimiser.md, lane-change study):\n"
+                   "  --free-b1            b1 becomes an 8th gene (first), U(LO, HI) on the 0.01 grid\n"
+                   "  --b1-range LO,HI     its range (default 1.5,3.5 s; allowed 0.5 .. 10)\n"
+                   "  --gene-ranges NAME   thesis (default: a U(3, 4.2), c-a U(0, 1), d1-b1 U(0.15, 0.95),\n"
+                   "                       b2-d1 U(1.25, 1.75), d2-b2 U(0.4, 1.0)) or wide (a U(1.5, 8),\n"
+                   "                       c-a U(-1, 2), d1-b1 U(0.15, 1.5), b2-d1 U(0.5, 2.5), d2-b2 U(0.2, 1.5))\n%s",
                    common_help);
             return 0;
         } else if (!strcmp(o, "--b1")) {
             if (parse_f(o, v, 0.5, 10.0, &b1))
                 return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--free-b1")) {
+            free_b1 = 1;
+            c.ga_flags_given = 1;
+        } else if (!strcmp(o, "--b1-range")) {
+            if (parse_b1_range(o, v, &b1_lo, &b1_hi))
+                return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--gene-ranges")) {
+            if (v && !strcmp(v, "thesis"))
+                wide = 0;
+            else if (v && !strcmp(v, "wide"))
+                wide = 1;
+            else
+                return bad_value(o, v, "thesis, wide");
             c.ga_flags_given = 1;
             i++;
         } else if (!strcmp(o, "--lane-basis")) {
@@ -1035,6 +1079,18 @@ static int cmd_dlc(int argc, char **argv)
             b1 = strtod(s, NULL);
         if ((s = ms_ckpt_extra(&h, "lane_basis")))
             body_basis = !strcmp(s, "body");
+        /* checkpoints written before these options lack the keys: the thesis's setup */
+        if ((s = ms_ckpt_extra(&h, "free_b1")))
+            free_b1 = !strcmp(s, "1");
+        if ((s = ms_ckpt_extra(&h, "b1_range")) && parse_b1_range("checkpoint b1_range", s, &b1_lo, &b1_hi))
+            return 1;
+        if ((s = ms_ckpt_extra(&h, "gene_ranges"))) {
+            if (strcmp(s, "thesis") && strcmp(s, "wide")) {
+                fprintf(stderr, "steeropt: checkpoint gene_ranges '%s' (allowed: thesis, wide)\n", s);
+                return 1;
+            }
+            wide = !strcmp(s, "wide");
+        }
     }
     dlc_app da;
     ms_dlc_opts o;
@@ -1043,7 +1099,8 @@ static int cmd_dlc(int argc, char **argv)
     o.lane_basis = body_basis ? MS_DLC_BASIS_BODY : MS_DLC_BASIS_TRACK;
     if (setup_vehicle(&c))
         return USAGE_ERR;
-    if (!ms_prob_dlc_init(&da.d, g_vehicle, &o, mdeg, b1)) {
+    const ms_dlc_ranges ranges = wide ? ms_dlc_ranges_wide() : ms_dlc_ranges_thesis();
+    if (!ms_prob_dlc_init_ex(&da.d, g_vehicle, &o, mdeg, b1, free_b1 != 0, b1_lo, b1_hi, &ranges)) {
         fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
         return 1;
     }
@@ -1052,7 +1109,7 @@ static int cmd_dlc(int argc, char **argv)
     a.name = "dlc";
     add_vehicle_extra(&a, &c);
     ms_prob_dlc_problem(&da.d, &a.prob);
-    a.gene_name = ms_dlc_gene_name;
+    a.gene_name = free_b1 ? ms_dlc_gene_name_free_b1 : ms_dlc_gene_name;
     a.report = dlc_report;
     a.ctx = &da;
     add_extra(&a, "angles_deg", "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", mdeg[0] / 1000.0, mdeg[1] / 1000.0,
@@ -1060,6 +1117,13 @@ static int cmd_dlc(int argc, char **argv)
               mdeg[7] / 1000.0);
     add_extra(&a, "b1", "%.17g", b1);
     add_extra(&a, "lane_basis", "%s", body_basis ? "body" : "track");
+    /* written only when used, so a thesis-setup checkpoint is byte-identical to the older format */
+    if (free_b1) {
+        add_extra(&a, "free_b1", "1");
+        add_extra(&a, "b1_range", "%.17g,%.17g", b1_lo, b1_hi);
+    }
+    if (wide)
+        add_extra(&a, "gene_ranges", "wide");
     return run_ga(&a, &c, "build/steeropt-dlc");
 }
 

@@ -166,6 +166,81 @@ static void test_dlc_gene_rules(void)
     MS_CHECK_EQ_INT(bad, 0);
 }
 
+/* The options beyond the thesis: a free b1 (gene 0) and the "wide" construction ranges. */
+static void test_dlc_free_b1_wide_rules(void)
+{
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    /* the thesis's setup through init_ex is the plain init */
+    ms_prob_dlc t1, t2;
+    MS_CHECK(ms_prob_dlc_init(&t1, &ms_vehicle_ref8x8, &o, NULL, MS_LANE_B1_FIXED_S));
+    MS_CHECK(ms_prob_dlc_init_ex(&t2, &ms_vehicle_ref8x8, &o, NULL, MS_LANE_B1_FIXED_S, false, 0.0, 0.0, NULL));
+    MS_CHECK_EQ_INT(t2.n_genes, 7);
+    for (int k = 0; k < 7; k++) {
+        MS_CHECK_NEAR(t1.lo[k], t2.lo[k], 0);
+        MS_CHECK_NEAR(t1.hi[k], t2.hi[k], 0);
+    }
+    /* refused: reversed b1 range, b1 below 0.5 s, reversed or negative construction ranges */
+    const ms_dlc_ranges w = ms_dlc_ranges_wide();
+    ms_prob_dlc bad_d;
+    MS_CHECK(!ms_prob_dlc_init_ex(&bad_d, &ms_vehicle_ref8x8, &o, NULL, 3.25, true, 3.0, 2.0, &w));
+    MS_CHECK(!ms_prob_dlc_init_ex(&bad_d, &ms_vehicle_ref8x8, &o, NULL, 3.25, true, 0.2, 2.0, &w));
+    ms_dlc_ranges rr = w;
+    rr.a_min = 5.0;
+    rr.a_max = 4.0;
+    MS_CHECK(!ms_prob_dlc_init_ex(&bad_d, &ms_vehicle_ref8x8, &o, NULL, 3.25, false, 0.0, 0.0, &rr));
+    rr = w;
+    rr.b2_gap_min = -0.1;
+    MS_CHECK(!ms_prob_dlc_init_ex(&bad_d, &ms_vehicle_ref8x8, &o, NULL, 3.25, false, 0.0, 0.0, &rr));
+    rr = w;
+    rr.a_min = 0.5; /* c = a - 1 would be a negative amplitude */
+    MS_CHECK(!ms_prob_dlc_init_ex(&bad_d, &ms_vehicle_ref8x8, &o, NULL, 3.25, false, 0.0, 0.0, &rr));
+
+    ms_prob_dlc d;
+    MS_CHECK(ms_prob_dlc_init_ex(&d, &ms_vehicle_ref8x8, &o, NULL, 3.25, true, 1.5, 3.5, &w));
+    ms_ga_problem p;
+    ms_prob_dlc_problem(&d, &p);
+    MS_CHECK_EQ_INT(p.n_genes, 8);
+    MS_CHECK(!strcmp(ms_dlc_gene_name_free_b1(0), "b1") && !strcmp(ms_dlc_gene_name_free_b1(7), "d2"));
+    ms_rng r;
+    ms_rng_seed(&r, 11);
+    int bad = 0;
+    double b1_min = 10.0, b1_max = 0.0, a_max = 0.0;
+    /* relative rules of the wide set, in gene order b1, a1, c1, d1, a2, b2, c2, d2 */
+    static const double rel_lo[8] = {1.5, 1.5, -1.0, 0.15, 1.5, 0.5, -1.0, 0.2};
+    static const double rel_hi[8] = {3.5, 8.0, 2.0, 1.5, 8.0, 2.5, 2.0, 1.5};
+    for (int n = 0; n < 5000; n++) {
+        double g[8];
+        p.init(p.ctx, &r, g);
+        ms_lane_params lp;
+        ms_prob_dlc_params(&d, g, &lp);
+        MS_CHECK_NEAR(lp.b1, g[0], 0); /* b1 comes from the gene, not d->b1 */
+        MS_CHECK_NEAR(lp.d2, g[7], 0);
+        b1_min = lp.b1 < b1_min ? lp.b1 : b1_min;
+        b1_max = lp.b1 > b1_max ? lp.b1 : b1_max;
+        a_max = lp.a1 > a_max ? lp.a1 : a_max;
+        ms_lane_check why;
+        if (!ms_lane_params_validate(&lp, false, &why) && bad++ == 0)
+            MS_CHECK_MSG(0, "init gave %s the maneuver refuses (%s)", ms_lane_param_name(why.param), why.rule);
+        for (int k = 0; k < 8; k++) {
+            if (!on_grid(g[k], 0.01) && bad++ == 0)
+                MS_CHECK_MSG(0, "gene %s = %.17g off the 0.01 grid", ms_dlc_gene_name_free_b1((unsigned)k), g[k]);
+            if (!(g[k] >= d.lo[k] && g[k] <= d.hi[k]) && bad++ == 0)
+                MS_CHECK_MSG(0, "gene %s = %g outside its bounds", ms_dlc_gene_name_free_b1((unsigned)k), g[k]);
+        }
+        const uint32_t k = (uint32_t)ms_rng_below(&r, 8);
+        p.reset_gene(p.ctx, &r, g, k);
+        const double base[8] = {0.0, 0.0, g[1], g[0], 0.0, g[3], g[4], g[5]};
+        const double rel = g[k] - base[k];
+        if (!(rel >= rel_lo[k] - 0.005 && rel <= rel_hi[k] + 0.005) && bad++ == 0)
+            MS_CHECK_MSG(0, "reset of %s gave %g from its predecessor (rule [%g, %g])",
+                         ms_dlc_gene_name_free_b1(k), rel, rel_lo[k], rel_hi[k]);
+    }
+    MS_CHECK_EQ_INT(bad, 0);
+    /* the draws cover the ranges (not stuck at the thesis's 3.25 s / 4.2 deg) */
+    MS_CHECK(b1_min < 1.6 && b1_max > 3.4 && a_max > 7.5);
+}
+
 static void test_calib_targets_and_apply(void)
 {
     MS_CHECK_NEAR(ms_calib_target[0], 7432.84, 0);
@@ -249,6 +324,7 @@ int main(void)
     MS_RUN(test_turn_hooks_keep_rules);
     MS_RUN(test_turn_fitness_formula);
     MS_RUN(test_dlc_gene_rules);
+    MS_RUN(test_dlc_free_b1_wide_rules);
     MS_RUN(test_calib_targets_and_apply);
     MS_RUN(test_builtin_vehicle_reproduces_published_figures);
     MS_RUN(test_cfgfile_roundtrip_and_errors);

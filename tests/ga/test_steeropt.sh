@@ -162,6 +162,47 @@ else
   fail dlc_reads_config_file "angles_deg L1 '$a', best.cfg L1 '$b'"
 fi
 
+# 7b. the lane-change options beyond the thesis: --free-b1 (b1 an 8th gene in --b1-range) and
+# --gene-ranges wide; same seed, same result on 1 and 2 threads; the checkpoint records them and a
+# resume continues identically; a thesis-setup checkpoint has none of the new keys (older format)
+DO="--free-b1 --b1-range 2.0,3.0 --gene-ranges wide --pop 6 --seed 5 --quiet"
+$SO dlc $DO --max-gen 3 --threads 1 --out "$T/fb1" > "$T/fb1.txt" 2> "$T/fb1.err"; r1=$?
+$SO dlc $DO --max-gen 3 --threads 2 --out "$T/fb2" > "$T/fb2.txt" 2> "$T/fb2.err"; r2=$?
+b1=$(key "$T/fb1.txt" best_b1); pb1=$(key "$T/fb1.txt" best_params | cut -d, -f2)
+if [ $r1 -ne 0 ] || [ $r2 -ne 0 ]; then
+  fail dlc_free_b1_wide_runs "exit $r1/$r2: $(cat "$T/fb1.err" "$T/fb2.err" | head -3)"
+elif ! cmp -s "$T/fb1/generations.csv" "$T/fb2/generations.csv" || ! cmp -s "$T/fb1/checkpoint.txt" "$T/fb2/checkpoint.txt" \
+     || ! diff <(results "$T/fb1.txt") <(results "$T/fb2.txt") > /dev/null; then
+  fail dlc_free_b1_wide_runs "1-thread and 2-thread runs differ"
+elif [ "$(key "$T/fb1.txt" evaluations)" != $((6 + 5 * 3)) ] || ! head -1 "$T/fb1/generations.csv" | grep -q ',b1,a1,' \
+     || ! grep -qx 'n_genes 8' "$T/fb1/checkpoint.txt" || ! grep -qx 'extra gene_ranges wide' "$T/fb1/checkpoint.txt" \
+     || ! grep -qx 'extra free_b1 1' "$T/fb1/checkpoint.txt" \
+     || ! awk -v b="$b1" -v p="$pb1" 'BEGIN{exit !(b >= 2.0 && b <= 3.0 && p - b < 0.006 && b - p < 0.006)}'; then
+  fail dlc_free_b1_wide_runs "evaluations $(key "$T/fb1.txt" evaluations), best_b1 '$b1' (range 2..3), best_params b1 '$pb1', header $(head -1 "$T/fb1/generations.csv" | cut -c1-60)"
+elif grep -qE '^extra (free_b1|b1_range|gene_ranges) ' "$T/dlc/checkpoint.txt"; then
+  fail dlc_free_b1_wide_runs "a thesis-setup checkpoint carries the new keys"
+else
+  pass dlc_free_b1_wide_runs
+fi
+# resume: stop after generation 1, raise max_gen in the checkpoint to 3, continue: same as the 3-generation run
+$SO dlc $DO --max-gen 1 --threads 2 --out "$T/fbr" > /dev/null 2>&1
+sed -i 's/^max_gen 1$/max_gen 3/' "$T/fbr/checkpoint.txt"
+mv "$T/fbr/generations.csv" "$T/fbr/generations.csv.part" # as a run stopped part-way leaves it
+$SO dlc --resume "$T/fbr" --quiet --threads 2 > "$T/fbr.txt" 2> "$T/fbr.err"; rc=$?
+if [ $rc -eq 0 ] && cmp -s "$T/fb1/generations.csv" "$T/fbr/generations.csv" \
+   && diff <(results "$T/fb1.txt") <(results "$T/fbr.txt") > /dev/null; then
+  pass dlc_free_b1_wide_resumes
+else
+  fail dlc_free_b1_wide_resumes "exit $rc: $(head -2 "$T/fbr.err"); $(diff <(results "$T/fb1.txt") <(results "$T/fbr.txt") | head -3 | tr '\n' ' ')"
+fi
+$SO dlc --b1-range 3,2 --out "$T/x" > /dev/null 2> "$T/e7"; rc=$?
+$SO dlc --gene-ranges huge --out "$T/x" > /dev/null 2> "$T/e8"; rc2=$?
+if [ $rc -eq 2 ] && [ $rc2 -eq 2 ] && grep -q -- "--b1-range = '3,2'" "$T/e7" && grep -q 'thesis, wide' "$T/e8"; then
+  pass dlc_new_options_usage_errors
+else
+  fail dlc_new_options_usage_errors "exit $rc/$rc2: $(cat "$T/e7" "$T/e8" | head -2)"
+fi
+
 # 8. usage errors name the option, the value and what is allowed; exit 2
 $SO turn --selection best --out "$T/x" > /dev/null 2> "$T/e1"; rc=$?
 if [ $rc -eq 2 ] && grep -q -- "--selection = 'best'" "$T/e1" && grep -q 'roulette' "$T/e1"; then
