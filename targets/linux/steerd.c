@@ -96,6 +96,18 @@ static int parse_u64(const char *field, const char *s, uint64_t lo, uint64_t hi,
     return 0;
 }
 
+/* The options that take a value (the chain in parse_args): a last argument
+ * that is one of them lacks its value, any other is unknown. */
+static bool takes_value(const char *a)
+{
+    static const char *const opts[] = { "--can", "--period-us", "--trigger", "--config",
+                                        "--log", "--cycles", "--priority" };
+    for (size_t k = 0; k < sizeof opts / sizeof opts[0]; k++)
+        if (!strcmp(a, opts[k]))
+            return true;
+    return false;
+}
+
 static int parse_args(int argc, char **argv, options *o)
 {
     *o = (options){ NULL, 10000u, TRIG_PERIOD, NULL, NULL, 0, false, 80 };
@@ -111,7 +123,10 @@ static int parse_args(int argc, char **argv, options *o)
             continue;
         }
         if (i + 1 >= argc) {
-            fprintf(stderr, "steerd: %s: missing value (see --help)\n", a);
+            if (takes_value(a))
+                fprintf(stderr, "steerd: %s: missing value (see --help)\n", a);
+            else
+                fprintf(stderr, "steerd: unknown option '%s' (see --help)\n", a);
             return -1;
         }
         const char *val = argv[++i];

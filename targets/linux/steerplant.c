@@ -442,6 +442,21 @@ static void usage(FILE *o)
         "Prints the maneuver report of steersim (key=value) plus plant_* and inj_* lines.\n");
 }
 
+/* The options that take a value (the chain in main): a last argument that is
+ * one of them lacks its value, any other is unknown. */
+static bool takes_value(const char *a)
+{
+    static const char *const opts[] = {
+        "--can", "--mode", "--wait-ms", "--angles", "--params", "--speed", "--duration", "--window",
+        "--ramp", "--start", "--vehicle", "--tire", "--steer-period-ms", "--dt", "--drop-share",
+        "--corrupt-share", "--repeat-share", "--skip-share", "--skip-by", "--delay-at", "--delay-ms",
+        "--silence-at", "--silence-ms", "--seed",
+    };
+    for (size_t k = 0; k < sizeof opts / sizeof opts[0]; k++)
+        if (!strcmp(a, opts[k])) return true;
+    return false;
+}
+
 static int bad_value(const char *opt, const char *v, const char *allowed)
 {
     fprintf(stderr, "steerplant: %s '%s': allowed %s\n", opt, v, allowed);
@@ -479,7 +494,10 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     bool is_turn = !strcmp(cmd, "turn"), is_dlc = !strcmp(cmd, "dlc"), is_slc = !strcmp(cmd, "slc");
     if (!is_turn && !is_dlc && !is_slc)
-        return bad_value("command", cmd, "turn, dlc, slc");
+    {
+        fprintf(stderr, "steerplant: unknown command '%s' (allowed: turn, dlc, slc; see --help)\n", cmd);
+        return 2;
+    }
 
     static plant p;  /* large (delay queue); one per process */
     memset(&p, 0, sizeof p);
@@ -502,7 +520,11 @@ int main(int argc, char **argv)
         if (!strcmp(a, "--help")) { usage(stdout); return 0; }
         if (!strcmp(a, "--fault-speed")) { p.flt.speed_too = true; continue; }
         if (!strcmp(a, "--allow-unsteady")) { allow_unsteady = true; continue; }
-        if (i + 1 >= argc) { fprintf(stderr, "steerplant: %s needs a value\n", a); return 2; }
+        if (i + 1 >= argc) {
+            if (takes_value(a)) fprintf(stderr, "steerplant: %s needs a value\n", a);
+            else fprintf(stderr, "steerplant: unknown option '%s' (see --help)\n", a);
+            return 2;
+        }
         const char *v = argv[++i];
         double x;
         if (!strcmp(a, "--can")) ifname = v;

@@ -87,7 +87,16 @@ int main(int argc, char **argv)
         const char *a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (!strcmp(a, "--help")) { usage(stdout); return 0; }
-        if (v == NULL) { fprintf(stderr, "busmon: %s needs a value\n", a); return 2; }
+        if (v == NULL) {
+            static const char *const with_value[] = { "--if", "--can", "--candump", "--ready", "--step-us",
+                                                      "--max-mdeg" };
+            bool known = false;
+            for (size_t k = 0; k < sizeof with_value / sizeof with_value[0]; k++)
+                known = known || !strcmp(a, with_value[k]);
+            if (known) fprintf(stderr, "busmon: %s needs a value\n", a);
+            else fprintf(stderr, "busmon: unknown option '%s' (see --help)\n", a);
+            return 2;
+        }
         if (!strcmp(a, "--if") || !strcmp(a, "--can")) ifname = v;
         else if (!strcmp(a, "--candump")) dump = v;
         else if (!strcmp(a, "--ready")) ready = v;

@@ -109,6 +109,11 @@ int main(int argc, char **argv)
         printf("usage: dbcdecode FILE.dbc CANDUMP.log\nPrints <time_us> <Message> <Signal>=<value> ... per frame.\n");
         return 0;
     }
+    for (int i = 1; i < argc; i++)
+        if (argv[i][0] == '-' && argv[i][1] != '\0') {
+            fprintf(stderr, "dbcdecode: unknown option '%s' (see --help)\n", argv[i]);
+            return 2;
+        }
     if (argc != 3) { fprintf(stderr, "usage: dbcdecode FILE.dbc CANDUMP.log\n"); return 2; }
     if (load_dbc(argv[1]) != 0) return 2;
     FILE *f = fopen(argv[2], "r");

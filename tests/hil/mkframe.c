@@ -13,10 +13,22 @@
 
 #include "ms_proto.h"
 
+#define MKFRAME_USAGE "usage: mkframe demand FRACTION COUNTER [bad-crc] | mkframe speed MPS COUNTER [bad-crc]\n"
+
 int main(int argc, char **argv)
 {
+    if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+        printf(MKFRAME_USAGE "Prints the frame as cansend's ID#DATA (E2E CRC and alive counter included);\n"
+               "bad-crc flips one CRC bit.\n");
+        return 0;
+    }
+    /* a leading '-' is an option (none but --help): negative numbers come after the message name */
+    if (argc >= 2 && argv[1][0] == '-') {
+        fprintf(stderr, "mkframe: unknown option '%s' (see --help)\n", argv[1]);
+        return 2;
+    }
     if (argc < 4 || argc > 5) {
-        fprintf(stderr, "usage: mkframe demand FRACTION COUNTER [bad-crc] | mkframe speed MPS COUNTER [bad-crc]\n");
+        fprintf(stderr, MKFRAME_USAGE);
         return 2;
     }
     double v = strtod(argv[2], NULL);

@@ -70,6 +70,22 @@ static void fill(struct can_frame *f, unsigned i)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+        printf("usage: sockcan_smoke [IFNAME]\n"
+               "SocketCAN checks on IFNAME (default $MS_VCAN or vcan0): raw sockets bind, 1000 frames\n"
+               "arrive complete and in order, no own echo, exact filter, extended ids.\n"
+               "Prints PASS/FAIL lines; exit 0 when all pass.\n");
+        return 0;
+    }
+    for (int i = 1; i < argc; i++)
+        if (argv[i][0] == '-') {
+            fprintf(stderr, "sockcan_smoke: unknown option '%s' (usage: sockcan_smoke [IFNAME])\n", argv[i]);
+            return 2;
+        }
+    if (argc > 2) {
+        fprintf(stderr, "sockcan_smoke: unexpected argument '%s' (usage: sockcan_smoke [IFNAME])\n", argv[2]);
+        return 2;
+    }
     const char *ifname = argc > 1 ? argv[1] : (getenv("MS_VCAN") ? getenv("MS_VCAN") : "vcan0");
     char why[256];
     int tx = open_raw(ifname), rx = open_raw(ifname);

@@ -4,3 +4,9 @@
 #                with usage and exit 0, and an unknown option with exit 2 and
 #                a message naming it
 TEST_SCRIPTS += tests/lint/cppcheck.sh
+TEST_SCRIPTS += tests/lint/cli.sh
+
+# The program list for tests/lint/cli.sh.
+.PHONY: print-programs
+print-programs:
+	@echo $(PROGRAMS)
