@@ -315,13 +315,7 @@ ms_dlc_status ms_dlc_run_local(const ms_vehicle_params *vp, const ms_dlc_opts *o
         res->cfg_res = cres;
         return fail(res, MS_DLC_E_CONFIG, cres.field, ms_config_error_name(cres.code));
     }
-    ms_steer_params par = ms_steer_params_default;
-    par.step_us = o->steer_period_us;
-    /* a long steering period must not trip the core's freshness supervision */
-    if (par.demand_timeout_us < 5u * o->steer_period_us)
-        par.demand_timeout_us = 5u * o->steer_period_us;
-    if (par.speed_timeout_us < 5u * o->steer_period_us)
-        par.speed_timeout_us = 5u * o->steer_period_us;
+    const ms_steer_params par = ms_steer_provider_params(o->steer_period_us);
     ms_steer core;
     if (ms_steer_init(&core, &cfg, &par) != MS_STEER_OK) {
         init_result(res);

@@ -22,6 +22,12 @@ typedef int (*ms_steer_provider)(void *ctx, const ms_steer_input *in, uint32_t n
 /* In-process provider: ctx is an initialised ms_steer; calls ms_steer_step. */
 int ms_steer_provider_core(void *ctx, const ms_steer_input *in, uint32_t now_us, ms_steer_output *out);
 
+/* The steering core's parameters for an in-process maneuver steered every
+ * period_us: the defaults with step_us = period_us and the demand/speed
+ * freshness timeouts raised to at least 5 periods (a long steering period
+ * must not trip the core's supervision). */
+ms_steer_params ms_steer_provider_params(uint32_t period_us);
+
 /* Q2.29 angle to rad in the model's scalar type. */
 static inline ms_real ms_q29_to_real(ms_q29_t q) { return (ms_real)q / (ms_real)(1 << 29); }
 

@@ -427,13 +427,7 @@ ms_turn_status ms_turn_run_local(const ms_vehicle_params *vp, const ms_turn_opts
         return opt_fail(res, "vehicle params / opts / angles");
     if (ms_turn_steer_cfg(vp, thesis_mdeg, &cfg, &cres) != MS_CFG_OK)
         return opt_fail(res, cres.field ? cres.field : "steering configuration");
-    ms_steer_params par = ms_steer_params_default;
-    par.step_us = o->steer_period_us;
-    /* a long steering period must not trip the core's freshness supervision */
-    if (par.demand_timeout_us < 5u * o->steer_period_us)
-        par.demand_timeout_us = 5u * o->steer_period_us;
-    if (par.speed_timeout_us < 5u * o->steer_period_us)
-        par.speed_timeout_us = 5u * o->steer_period_us;
+    const ms_steer_params par = ms_steer_provider_params(o->steer_period_us);
     ms_steer core;
     if (ms_steer_init(&core, &cfg, &par) != MS_STEER_OK)
         return opt_fail(res, "steer_period_us (steering core refused the parameters)");

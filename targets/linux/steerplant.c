@@ -643,8 +643,9 @@ int main(int argc, char **argv)
     }
 
     if (p.mode == MODE_LOCAL) {
-        ms_steer_params par = ms_steer_params_default;
-        if (steer_period_ms > 0) par.step_us = (uint32_t)steer_period_ms * 1000u;
+        /* as steersim's in-process core (timeouts follow a long period) */
+        const ms_steer_params par = ms_steer_provider_params(
+            steer_period_ms > 0 ? (uint32_t)steer_period_ms * 1000u : ms_steer_params_default.step_us);
         if (ms_steer_init(&p.core, &cfg, &par) != MS_STEER_OK) {
             fprintf(stderr, "steerplant: the steering core rejected the configuration\n");
             return 2;

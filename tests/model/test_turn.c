@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "ms_circle.h"
+#include "ms_steer_provider.h"
 #include "ms_test.h"
 #include "ms_test_files.h"
 #include "ms_trace.h"
@@ -215,6 +216,22 @@ static void test_provider_and_period(void)
 }
 
 /* The cubic STEP of METHOD.md section 3. */
+/* The in-process core's parameters (shared by the turn, the lane change and
+ * steerplant's local mode): step = period, timeouts at least 5 periods. */
+static void test_provider_params(void)
+{
+    const ms_steer_params d = ms_steer_params_default;
+    ms_steer_params p = ms_steer_provider_params(d.step_us);
+    MS_CHECK_EQ_INT(p.step_us, d.step_us);
+    MS_CHECK_EQ_INT(p.demand_timeout_us, d.demand_timeout_us > 5u * d.step_us ? d.demand_timeout_us : 5u * d.step_us);
+    p = ms_steer_provider_params(100000u);
+    MS_CHECK_EQ_INT(p.step_us, 100000u);
+    MS_CHECK_EQ_INT(p.demand_timeout_us, 500000u);
+    MS_CHECK_EQ_INT(p.speed_timeout_us, 500000u);
+    MS_CHECK_EQ_INT(p.speed_max_mps, d.speed_max_mps);
+    MS_CHECK_EQ_INT(p.aws_fade_end_mps, d.aws_fade_end_mps);
+}
+
 static void test_step_cubic(void)
 {
     MS_CHECK(ms_step_cubic(-1, 0, 0, 10, 1) == 0.0);
@@ -335,6 +352,7 @@ int main(void)
     MS_RUN(test_lsq_circle);
     MS_RUN(test_trace_csv);
     MS_RUN(test_step_cubic);
+    MS_RUN(test_provider_params);
     MS_RUN(test_original_turn_steady);
     MS_RUN(test_unsteady_window_reported);
     MS_RUN(test_provider_and_period);
