@@ -64,12 +64,6 @@ ms_real ms_bicycle_axle_stiffness(const ms_bicycle *b, unsigned a)
     return a < b->n_axles ? b->c_axle[a] : MS_R(0.0);
 }
 
-static inline ms_real sinc_small(ms_real x)
-{
-    ms_real x2 = x * x;
-    return MS_R(1.0) - x2 / MS_R(6.0) + x2 * x2 / MS_R(120.0);
-}
-
 ms_veh_status ms_bicycle_step(ms_bicycle *b, const ms_real *steer_rad, ms_real target_speed_mps,
                               ms_vehicle_out *out, ms_vehicle_error *err)
 {
@@ -109,7 +103,7 @@ ms_veh_status ms_bicycle_step(ms_bicycle *b, const ms_real *steer_rad, ms_real t
     b->r += dt * smz / b->iz;
     ms_real half = MS_R(0.5) * dt * b->r;
     ms_real pm = b->psi + half;
-    ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * sinc_small(half);
+    ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * ms_sinc_small(half);
     ms_kahan_add(&b->x, &b->cx, k * (b->u * cp - b->v * sp));
     ms_kahan_add(&b->y, &b->cy, k * (b->u * sp + b->v * cp));
     ms_kahan_add(&b->psi, &b->cpsi, dt * b->r);
@@ -118,27 +112,15 @@ ms_veh_status ms_bicycle_step(ms_bicycle *b, const ms_real *steer_rad, ms_real t
     if (!ms_isfinite(b->v) || !ms_isfinite(b->r) || !ms_isfinite(b->x) || !ms_isfinite(b->y))
         return bfail(err, MS_VEH_E_NONFINITE, "state");
 
-    ms_real ch = MS_R(1.0) - half * half * MS_R(0.5), shh = half * sinc_small(half);
+    ms_real ch = MS_R(1.0) - half * half * MS_R(0.5), shh = half * ms_sinc_small(half);
     ms_real cpsi = cp * ch - sp * shh, spsi = sp * ch + cp * shh;
     out->t_s = b->t;
     out->x_m = b->x;
     out->y_m = b->y;
     out->yaw_rad = b->psi;
-    const ms_real bxs[4] = { p->body_front_m, p->body_front_m, -p->body_rear_m, -p->body_rear_m };
-    const ms_real bys[4] = { MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m,
-                             MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m };
-    for (unsigned c = 0; c < 4; c++) {
-        out->corner_x_m[c] = b->x + bxs[c] * cpsi - bys[c] * spsi;
-        out->corner_y_m[c] = b->y + bxs[c] * spsi + bys[c] * cpsi;
-    }
-    for (unsigned s = 0; s < 2; s++) {
-        ms_real sign = (s == MS_LEFT) ? MS_R(1.0) : MS_R(-1.0);
-        ms_real hw = MS_R(0.5) * p->tire.width_m * sign;
-        ms_real bx = p->axle[0].x_m - hw * ms_sin(steer_rad[s]);
-        ms_real by = sign * MS_R(0.5) * p->axle[0].track_m + hw * ms_cos(steer_rad[s]);
-        out->curb_x_m[s] = b->x + bx * cpsi - by * spsi;
-        out->curb_y_m[s] = b->y + bx * spsi + by * cpsi;
-    }
+    const ms_real sd[2] = { ms_sin(steer_rad[0]), ms_sin(steer_rad[1]) };
+    const ms_real cd[2] = { ms_cos(steer_rad[0]), ms_cos(steer_rad[1]) };
+    ms_vehicle_out_markers(p, cpsi, spsi, sd, cd, out);
     out->u_mps = b->u;
     out->v_mps = b->v;
     out->speed_mps = ms_sqrt(b->u * b->u + b->v * b->v);

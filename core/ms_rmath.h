@@ -28,6 +28,13 @@ static inline ms_real ms_exp(ms_real x) { return exp(x); }
 static inline ms_real ms_fabs(ms_real x) { return fabs(x); }
 #endif
 
+/* sin(x)/x for the small per-step yaw increment of the models (|x| < 0.05 in any sane use). */
+static inline ms_real ms_sinc_small(ms_real x)
+{
+    ms_real x2 = x * x;
+    return MS_R(1.0) - x2 / MS_R(6.0) + x2 * x2 / MS_R(120.0);
+}
+
 /* Finite test that works for both widths without relying on isfinite's macro promotion. */
 static inline int ms_isfinite(ms_real x) { return isfinite(x) ? 1 : 0; }
 

@@ -278,11 +278,26 @@ ms_real ms_vehicle_static_fz(const ms_vehicle *v, unsigned wheel)
     return wheel < 2u * v->p.n_axles ? v->fz_static[wheel] : MS_R(0.0);
 }
 
-/* sin(x)/x for the small per-step yaw increment (|x| < 0.05 in any sane use). */
-static inline ms_real sinc_small(ms_real x)
+void ms_vehicle_out_markers(const ms_vehicle_params *p, ms_real cpsi, ms_real spsi, const ms_real *sin_steer,
+                            const ms_real *cos_steer, ms_vehicle_out *out)
 {
-    ms_real x2 = x * x;
-    return MS_R(1.0) - x2 / MS_R(6.0) + x2 * x2 / MS_R(120.0);
+    const ms_real x = out->x_m, y = out->y_m;
+    const ms_real bxs[4] = { p->body_front_m, p->body_front_m, -p->body_rear_m, -p->body_rear_m };
+    const ms_real bys[4] = { MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m,
+                             MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m };
+    for (unsigned c = 0; c < 4; c++) {
+        out->corner_x_m[c] = x + bxs[c] * cpsi - bys[c] * spsi;
+        out->corner_y_m[c] = y + bxs[c] * spsi + bys[c] * cpsi;
+    }
+    /* curb point: outer edge of the front tire's contact patch, on the wheel's lateral axis */
+    for (unsigned s = 0; s < 2; s++) {
+        ms_real sign = (s == MS_LEFT) ? MS_R(1.0) : MS_R(-1.0);
+        ms_real hw = MS_R(0.5) * p->tire.width_m * sign;
+        ms_real bx = p->axle[0].x_m - hw * sin_steer[s];
+        ms_real by = sign * MS_R(0.5) * p->axle[0].track_m + hw * cos_steer[s];
+        out->curb_x_m[s] = x + bx * cpsi - by * spsi;
+        out->curb_y_m[s] = y + bx * spsi + by * cpsi;
+    }
 }
 
 ms_veh_status ms_vehicle_step(ms_vehicle *v, const ms_real *steer_rad, ms_real target_speed_mps,
@@ -412,7 +427,7 @@ ms_veh_status ms_vehicle_step(ms_vehicle *v, const ms_real *steer_rad, ms_real t
     /* exact chord of a circular arc over the step: heading at mid-step, length * sinc */
     ms_real half = MS_R(0.5) * dt * v->r;
     ms_real pm = v->psi + half;
-    ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * sinc_small(half);
+    ms_real cp = ms_cos(pm), sp = ms_sin(pm), k = dt * ms_sinc_small(half);
     ms_kahan_add(&v->x, &v->cx, k * (v->u * cp - v->v * sp));
     ms_kahan_add(&v->y, &v->cy, k * (v->u * sp + v->v * cp));
     ms_kahan_add(&v->psi, &v->cpsi, dt * v->r);
@@ -425,28 +440,13 @@ ms_veh_status ms_vehicle_step(ms_vehicle *v, const ms_real *steer_rad, ms_real t
         return fail(err, MS_VEH_E_NONFINITE, "state");
 
     /* outputs at the end of the step (heading: rotate the mid-step one by half) */
-    ms_real ch = MS_R(1.0) - half * half * MS_R(0.5), shh = half * sinc_small(half);
+    ms_real ch = MS_R(1.0) - half * half * MS_R(0.5), shh = half * ms_sinc_small(half);
     ms_real cpsi = cp * ch - sp * shh, spsi = sp * ch + cp * shh;
     out->t_s = v->t;
     out->x_m = v->x;
     out->y_m = v->y;
     out->yaw_rad = v->psi;
-    const ms_real bxs[4] = { p->body_front_m, p->body_front_m, -p->body_rear_m, -p->body_rear_m };
-    const ms_real bys[4] = { MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m,
-                             MS_R(0.5) * p->body_width_m, MS_R(-0.5) * p->body_width_m };
-    for (unsigned c = 0; c < 4; c++) {
-        out->corner_x_m[c] = v->x + bxs[c] * cpsi - bys[c] * spsi;
-        out->corner_y_m[c] = v->y + bxs[c] * spsi + bys[c] * cpsi;
-    }
-    /* curb point: outer edge of the front tire's contact patch, on the wheel's lateral axis */
-    for (unsigned s = 0; s < 2; s++) {
-        ms_real sign = (s == MS_LEFT) ? MS_R(1.0) : MS_R(-1.0);
-        ms_real hw = MS_R(0.5) * p->tire.width_m * sign;
-        ms_real bx = p->axle[0].x_m - hw * v->sd[s];
-        ms_real by = sign * MS_R(0.5) * p->axle[0].track_m + hw * v->cd[s];
-        out->curb_x_m[s] = v->x + bx * cpsi - by * spsi;
-        out->curb_y_m[s] = v->y + bx * spsi + by * cpsi;
-    }
+    ms_vehicle_out_markers(p, cpsi, spsi, v->sd, v->cd, out);
     out->u_mps = v->u;
     out->v_mps = v->v;
     out->speed_mps = ms_sqrt(v->u * v->u + v->v * v->v);

@@ -155,6 +155,12 @@ ms_veh_status ms_vehicle_reset(ms_vehicle *v, const ms_vehicle_init_opts *ic, ms
 ms_veh_status ms_vehicle_step(ms_vehicle *v, const ms_real *steer_rad, ms_real target_speed_mps,
                               ms_vehicle_out *out, ms_vehicle_error *err);
 
+/* Body corners and curb points of out at its CoG (out->x_m, y_m), heading
+ * cos/sin cpsi/spsi and front-wheel steer sines/cosines [MS_LEFT/RIGHT]; the
+ * marker geometry both models share. */
+void ms_vehicle_out_markers(const ms_vehicle_params *p, ms_real cpsi, ms_real spsi, const ms_real *sin_steer,
+                            const ms_real *cos_steer, ms_vehicle_out *out);
+
 /* Static vertical load of wheel i (N) as the model distributes it at rest. */
 ms_real ms_vehicle_static_fz(const ms_vehicle *v, unsigned wheel);
 
