@@ -2,8 +2,8 @@
 #include "ms_cfgfile.h"
 
 #include "ms_atomic_file.h"
+#include "ms_textfile.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -24,16 +24,6 @@ static void errf(char *err, size_t len, const char *fmt, ...)
     va_end(ap);
 }
 
-static char *trim(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
-
 int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char *err, size_t err_len)
 {
     memset(out, 0, sizeof *out);
@@ -42,31 +32,25 @@ int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char
     int seen[2][MS_MAX_AXLES] = {{0}};
     int lineno = 0;
     const char *p = text;
-    while (*p) {
-        char line[512];
-        const char *nl = strchr(p, '\n');
-        const size_t len = nl ? (size_t)(nl - p) : strlen(p);
+    char line[512];
+    int got;
+    while ((got = ms_text_next_line(&p, line, sizeof line)) != 0) {
         lineno++;
-        if (len >= sizeof line) {
+        if (got < 0) {
             errf(err, err_len, "%s:%d: line longer than %zu characters", name, lineno, sizeof line - 1);
             return -1;
         }
-        memcpy(line, p, len);
-        line[len] = '\0';
-        p += len + (nl ? 1 : 0);
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
-        char *s = trim(line);
+        char *s = ms_text_trim(line);
         if (!*s)
             continue;
-        char *eq = strchr(s, '=');
-        if (!eq) {
+        char *key, *value;
+        if (ms_text_key_value(s, &key, &value) != 0) {
             errf(err, err_len, "%s:%d: expected 'key = value', got '%s'", name, lineno, s);
             return -1;
         }
-        *eq = '\0';
-        char *key = trim(s), *value = trim(eq + 1);
         if (!strcmp(key, "format")) {
             if (strcmp(value, "multisteer-maxangles 1")) {
                 errf(err, err_len, "%s:%d: format = '%s' (allowed: 'multisteer-maxangles 1')", name,

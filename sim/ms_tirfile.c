@@ -1,7 +1,6 @@
 /* ms_tirfile.c - PAC2002 .tir parser, see ms_tirfile.h. */
 #include "ms_tirfile.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -68,16 +67,6 @@ int ms_tire_param_get(const ms_tire_params *tp, const char *key, double *value)
     return 0;
 }
 
-static char *trim(char *s)
-{
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
-
 /* Strip a quoted string value: 'tir' -> tir. */
 static char *unquote(char *v)
 {
@@ -100,17 +89,13 @@ int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, cha
     char line[1024];
     unsigned lineno = 0;
     const char *p = text;
-    while (*p) {
-        const char *nl = strchr(p, '\n');
-        size_t len = nl ? (size_t)(nl - p) : strlen(p);
+    int got;
+    while ((got = ms_text_next_line(&p, line, sizeof line)) != 0) {
         lineno++;
-        if (len >= sizeof line) {
+        if (got < 0) {
             snprintf(err, errlen, "%s:%u: line longer than %zu characters", name, lineno, sizeof line - 1);
             return -1;
         }
-        memcpy(line, p, len);
-        line[len] = '\0';
-        p = nl ? nl + 1 : p + len;
         /* '$' starts a comment, except inside a quoted string value */
         char *c = line;
         int inq = 0;
@@ -122,14 +107,13 @@ int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, cha
                 break;
             }
         }
-        char *s = trim(line);
+        char *s = ms_text_trim(line);
         if (!*s || s[0] == '!' || s[0] == '[' || s[0] == '{' || s[0] == '#')
             continue;   /* blank, comment, section header or table-block marker */
-        char *eq = strchr(s, '=');
-        if (!eq)
+        char *key, *val;
+        if (ms_text_key_value(s, &key, &val) != 0)
             continue;   /* free text (e.g. the [SHAPE] table rows) is not used */
-        *eq = '\0';
-        char *key = trim(s), *val = unquote(trim(eq + 1));
+        val = unquote(val);
         if (!strcasecmp(key, "FILE_TYPE") && strcasecmp(val, "tir") && strcasecmp(val, "tyr")) {
             snprintf(err, errlen, "%s:%u: FILE_TYPE = '%s', expected 'tir'", name, lineno, val);
             return -1;
@@ -146,10 +130,8 @@ int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, cha
         int i = find_key(key);
         if (i < 0)
             continue;   /* keys the model does not use */
-        char *end = NULL;
-        errno = 0;
-        double v = strtod(val, &end);
-        if (end == val || *trim(end) != '\0' || errno == ERANGE) {
+        double v;
+        if (ms_text_number(val, &v) != 0) {
             snprintf(err, errlen, "%s:%u: %s = '%s' is not a number", name, lineno, tir_keys[i].key, val);
             return -1;
         }
@@ -177,39 +159,6 @@ int ms_tirfile_parse(const char *text, const char *name, ms_tire_params *tp, cha
     }
     *tp = t;
     return 0;
-}
-
-/* Read a whole text file (at most 4 MiB) into a NUL-terminated malloc'd buffer. */
-char *ms_read_text_file(const char *path, char *err, size_t errlen)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4u << 20, n = 0;
-    char *buf = malloc(cap + 1);
-    if (!buf) {
-        fclose(f);
-        snprintf(err, errlen, "%s: out of memory", path);
-        return NULL;
-    }
-    n = fread(buf, 1, cap, f);
-    int bad = ferror(f);
-    int more = !feof(f);
-    fclose(f);
-    if (bad || more) {
-        free(buf);
-        snprintf(err, errlen, "%s: %s", path, bad ? "read error" : "larger than 4 MiB");
-        return NULL;
-    }
-    buf[n] = '\0';
-    if (memchr(buf, '\0', n)) {
-        free(buf);
-        snprintf(err, errlen, "%s: not a text file (NUL byte)", path);
-        return NULL;
-    }
-    return buf;
 }
 
 int ms_tirfile_load(const char *path, ms_tire_params *tp, char *err, size_t errlen)

@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 
+#include "ms_textfile.h"  /* ms_read_text_file, for the readers of .tir paths */
 #include "ms_tire.h"
 
 /* Load a .tir file into *tp.  Returns 0, or -1 with "file:line: why" in err. */
@@ -28,9 +29,5 @@ int ms_tire_param_get(const ms_tire_params *tp, const char *key, double *value);
 /* Number of coefficients the model reads from a .tir file, and the i-th key. */
 size_t ms_tire_param_count(void);
 const char *ms_tire_param_name(size_t i);
-
-/* Read a whole text file (<= 4 MiB, no NUL bytes) into a malloc'd, NUL-terminated
- * buffer the caller frees; NULL with a message in err on failure. */
-char *ms_read_text_file(const char *path, char *err, size_t errlen);
 
 #endif

@@ -3,7 +3,6 @@
 
 #include "ms_atomic_file.h"
 
-#include <ctype.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,16 +108,6 @@ int ms_vehicle_param_name(uint8_t n_axles, size_t i, char *buf, size_t len)
     return snprintf(buf, len, "axle%u.%s", (unsigned)(i / N_AXK + 1), axle_keys[i % N_AXK].key) < (int)len ? 0 : -1;
 }
 
-static char *trim(char *s)
-{
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
-
 int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
                      ms_vehicle_params *p, char *err, size_t errlen)
 {
@@ -135,31 +124,27 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
     unsigned lineno = 0;
     char line[1024];
     const char *q = text;
-    while (*q) {
-        const char *nl = strchr(q, '\n');
-        size_t len = nl ? (size_t)(nl - q) : strlen(q);
+    int got;
+    while ((got = ms_text_next_line(&q, line, sizeof line)) != 0) {
         lineno++;
-        if (len >= sizeof line) {
-            snprintf(err, errlen, "%s:%u: line too long", name, lineno);
+        if (got < 0) {
+            snprintf(err, errlen, "%s:%u: line longer than %zu characters", name, lineno, sizeof line - 1);
             return -1;
         }
-        memcpy(line, q, len);
-        line[len] = '\0';
-        q = nl ? nl + 1 : q + len;
         char *c = strpbrk(line, "#;");
         if (c)
             *c = '\0';
-        char *s = trim(line);
+        char *s = ms_text_trim(line);
         if (!*s)
             continue;
         if (s[0] == '[') {
             char *e = strchr(s, ']');
-            if (!e || *trim(e + 1)) {
+            if (!e || *ms_text_trim(e + 1)) {
                 snprintf(err, errlen, "%s:%u: bad section header '%s'", name, lineno, s);
                 return -1;
             }
             *e = '\0';
-            char *sn = trim(s + 1);
+            char *sn = ms_text_trim(s + 1);
             if (!strcmp(sn, "vehicle"))
                 sec = 0;
             else if (!strcmp(sn, "tire"))
@@ -178,13 +163,11 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
             seen_sec[sec] = 1;
             continue;
         }
-        char *eq = strchr(s, '=');
-        if (!eq) {
+        char *key, *val;
+        if (ms_text_key_value(s, &key, &val) != 0) {
             snprintf(err, errlen, "%s:%u: expected 'key = value', got '%s'", name, lineno, s);
             return -1;
         }
-        *eq = '\0';
-        char *key = trim(s), *val = trim(eq + 1);
         if (sec < 0) {
             snprintf(err, errlen, "%s:%u: key '%s' before any [section]", name, lineno, key);
             return -1;
@@ -201,10 +184,8 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
             snprintf(tire_file, sizeof tire_file, "%s", val);
             continue;
         }
-        char *end = NULL;
-        errno = 0;
-        double d = strtod(val, &end);
-        if (end == val || *trim(end) || errno == ERANGE) {
+        double d;
+        if (ms_text_number(val, &d) != 0) {
             snprintf(err, errlen, "%s:%u: %s = '%s' is not a number", name, lineno, key, val);
             return -1;
         }

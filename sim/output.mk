@@ -1,4 +1,5 @@
-# Output helpers shared by the sim writers and the programs:
-# sim/ms_atomic_file.c (temp file + fsync + rename), sim/ms_report.c (the
-# turn and lane-change reports of steersim and steerplant).
-SIM_SRCS += sim/ms_atomic_file.c sim/ms_report.c
+# Helpers shared by the sim readers/writers and the programs:
+#   sim/ms_atomic_file.c  temp file + fsync + rename (every output file)
+#   sim/ms_textfile.c     line parsing of the parameter files (.tir, .veh, .cfg)
+#   sim/ms_report.c       the turn and lane-change reports of steersim and steerplant
+SIM_SRCS += sim/ms_atomic_file.c sim/ms_report.c sim/ms_textfile.c
