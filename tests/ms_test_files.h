@@ -4,7 +4,36 @@
 
 #include <dirent.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+
+/* The whole file at p as a NUL-terminated malloc'd string (caller frees); NULL on failure. */
+static inline char *ms_test_slurp(const char *p)
+{
+    FILE *f = fopen(p, "rb");
+    if (!f)
+        return NULL;
+    char *b = NULL;
+    long n = -1;
+    if (fseek(f, 0, SEEK_END) == 0 && (n = ftell(f)) >= 0 && fseek(f, 0, SEEK_SET) == 0)
+        b = malloc((size_t)n + 1);
+    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+        free(b);
+        b = NULL;
+    }
+    if (b)
+        b[n] = '\0';
+    fclose(f);
+    return b;
+}
+
+/* 1 when the shell finds command `name` on PATH (for SKIPPED checks that need a tool). */
+static inline int ms_test_tool_exists(const char *name)
+{
+    char cmd[160];
+    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
+    return system(cmd) == 0;
+}
 
 /* Number of entries in path's directory named "<basename of path>.tmp*":
  * the temp files an atomic writer (sim/ms_atomic_file.h) may have left

@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ms_bench.h"
 #include "ms_steer.h"
 
 #define TABLE 256
@@ -79,43 +80,6 @@ static double median_ns(ms_steer *s, ms_mapping map)
     return t[RUNS / 2];
 }
 
-/* Instructions per step from callgrind; 0 when valgrind is not available. */
-static double callgrind_instructions(long steps)
-{
-    char self[4096];
-    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n <= 0)
-        return 0;
-    self[n] = '\0';
-    if (system("valgrind --version > /dev/null 2>&1") != 0)
-        return 0;
-    char out[] = "/tmp/bench_steer_cg_XXXXXX";
-    int fd = mkstemp(out);
-    if (fd < 0)
-        return 0;
-    close(fd);
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd,
-             "valgrind --tool=callgrind --callgrind-out-file=%s --toggle-collect=ms_steer_step '%s' --steps %ld "
-             "> /dev/null 2>&1",
-             out, self, steps);
-    double ir = 0;
-    if (system(cmd) == 0) {
-        FILE *f = fopen(out, "r");
-        char line[512];
-        while (f && fgets(line, sizeof line, f)) {
-            if (strncmp(line, "totals:", 7) == 0 || strncmp(line, "summary:", 8) == 0) {
-                ir = strtod(strchr(line, ':') + 1, NULL);
-                break;
-            }
-        }
-        if (f)
-            fclose(f);
-    }
-    remove(out);
-    return ir / (double)steps;
-}
-
 int main(int argc, char **argv)
 {
     long child_steps = 0;
@@ -149,7 +113,7 @@ int main(int argc, char **argv)
     double ns = median_ns(&s, MS_MAP_ACKERMANN);
     double ns_lin = median_ns(&s, MS_MAP_LINEAR);
     fprintf(stderr, "bench_steer: callgrind...\n");
-    double ir = callgrind_instructions(2000);
+    double ir = ms_bench_callgrind_per_step("ms_steer_step", 2000, NULL);
     printf("core_step_ns=%.1f\n", ns);
     printf("core_step_ns_linear=%.1f\n", ns_lin);
     if (ir > 0)

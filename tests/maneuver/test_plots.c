@@ -10,25 +10,6 @@
 
 static char dir[64];
 
-static char *slurp(const char *p)
-{
-    FILE *f = fopen(p, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    if (b)
-        b[n] = '\0';
-    fclose(f);
-    return b;
-}
-
 static int count(const char *hay, const char *needle)
 {
     int n = 0;
@@ -37,22 +18,15 @@ static int count(const char *hay, const char *needle)
     return n;
 }
 
-static int tool_exists(const char *name)
-{
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
-    return system(cmd) == 0;
-}
-
 /* Check that path parses and renders; SKIPPED lines are the caller's business. */
 static void check_parses_and_renders(const char *path)
 {
     char cmd[400];
-    if (tool_exists("xmllint")) {
+    if (ms_test_tool_exists("xmllint")) {
         snprintf(cmd, sizeof cmd, "xmllint --noout '%s'", path);
         MS_CHECK_MSG(system(cmd) == 0, "xmllint rejects %s", path);
     }
-    if (tool_exists("rsvg-convert")) {
+    if (ms_test_tool_exists("rsvg-convert")) {
         snprintf(cmd, sizeof cmd, "rsvg-convert -o '%s.png' '%s'", path, path);
         MS_CHECK_MSG(system(cmd) == 0, "rsvg-convert fails on %s", path);
     }
@@ -101,7 +75,7 @@ static void test_dlc_plot_marks_violations(void)
     ms_dlc_result r;
     MS_CHECK_EQ_INT(run_dlc_plot(&straight, MS_DLC_BASIS_BODY, path, &r), 0);
     MS_CHECK_EQ_INT(ms_test_temp_files(path), 0);
-    char *b = slurp(path);
+    char *b = ms_test_slurp(path);
     MS_CHECK(b != NULL);
     if (!b)
         return;
@@ -136,7 +110,7 @@ static void test_dlc_plot_clean_run_has_no_marks(void)
     MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, &ms_lane_params_example, NULL, &tr, &r), MS_DLC_OK);
     char err[256];
     MS_CHECK_EQ_INT(ms_plot_dlc_svg(path, &tr, &r, &ms_vehicle_ref8x8, "t", err, sizeof err), 0);
-    char *b = slurp(path);
+    char *b = ms_test_slurp(path);
     MS_CHECK(b != NULL);
     if (b)
         MS_CHECK_EQ_INT(violation_marks(b), 0);
@@ -162,7 +136,7 @@ static void test_turn_plot(void)
     char err[256] = "";
     MS_CHECK_MSG(ms_plot_turn_svg(path, &tr, &r, &ms_vehicle_ref8x8, o.window_start_s, "turn", err, sizeof err) == 0,
                  "%s", err);
-    char *b = slurp(path);
+    char *b = ms_test_slurp(path);
     MS_CHECK(b != NULL);
     if (b) {
         MS_CHECK_EQ_INT(count(b, "<ellipse"), 2);   /* the two fitted circles */
@@ -184,7 +158,7 @@ static void test_turn_plot(void)
 static void test_tools_present(void)
 {
     /* the parse/render checks above are silent when a tool is missing: say so here */
-    if (!tool_exists("xmllint") || !tool_exists("rsvg-convert"))
+    if (!ms_test_tool_exists("xmllint") || !ms_test_tool_exists("rsvg-convert"))
         ms_test_skip("xmllint or rsvg-convert missing: plots not parsed/rendered (apt-get install libxml2-utils "
                      "librsvg2-bin)");
 }

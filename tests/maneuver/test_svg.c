@@ -16,32 +16,6 @@ static int file_exists(const char *p)
     return stat(p, &st) == 0;
 }
 
-static char *slurp(const char *p)
-{
-    FILE *f = fopen(p, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
-        free(b);
-        b = NULL;
-    }
-    if (b)
-        b[n] = '\0';
-    fclose(f);
-    return b;
-}
-
-static int tool_exists(const char *name)
-{
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "command -v %s >/dev/null 2>&1", name);
-    return system(cmd) == 0;
-}
-
 static void test_mapping(void)
 {
     ms_svg s;
@@ -113,7 +87,7 @@ static void test_document(void)
     write_demo(path);
     MS_CHECK(file_exists(path));
     MS_CHECK_EQ_INT(ms_test_temp_files(path), 0);   /* renamed, not left behind */
-    char *b = slurp(path);
+    char *b = ms_test_slurp(path);
     MS_CHECK(b != NULL);
     if (!b)
         return;
@@ -143,7 +117,7 @@ static void test_open_failure(void)
 
 static void test_xml_well_formed(void)
 {
-    if (!tool_exists("xmllint")) {
+    if (!ms_test_tool_exists("xmllint")) {
         ms_test_skip("xmllint not installed (apt-get install libxml2-utils)");
         return;
     }
@@ -156,7 +130,7 @@ static void test_xml_well_formed(void)
 
 static void test_renders(void)
 {
-    if (!tool_exists("rsvg-convert")) {
+    if (!ms_test_tool_exists("rsvg-convert")) {
         ms_test_skip("rsvg-convert not installed (apt-get install librsvg2-bin)");
         return;
     }

@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ms_bench.h"
 #include "ms_turn.h"
 
 static const int32_t original_mdeg[8] = { -27000, -13700, 13700, 27000, -23000, -8390, 8390, 23000 };
@@ -81,41 +82,6 @@ static int run_steps(long n, ms_model_kind kind)
     return acc == 12345.678 ? 2 : 0;   /* keep the loop observable */
 }
 
-static double callgrind_instructions(long steps, const char *model, const char *fn)
-{
-    char self[4096];
-    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    if (n <= 0)
-        return 0;
-    self[n] = '\0';
-    if (system("valgrind --version > /dev/null 2>&1") != 0)
-        return 0;
-    char out[] = "/tmp/bench_model_cg_XXXXXX";
-    int fd = mkstemp(out);
-    if (fd < 0)
-        return 0;
-    close(fd);
-    char cmd[8192];
-    snprintf(cmd, sizeof cmd,
-             "valgrind --tool=callgrind --callgrind-out-file=%s --toggle-collect=%s '%s' --steps %ld %s "
-             "> /dev/null 2>&1", out, fn, self, steps, model);
-    double ir = 0;
-    if (system(cmd) == 0) {
-        FILE *f = fopen(out, "r");
-        char line[512];
-        while (f && fgets(line, sizeof line, f)) {
-            if (!strncmp(line, "totals:", 7) || !strncmp(line, "summary:", 8)) {
-                ir = strtod(strchr(line, ':') + 1, NULL);
-                break;
-            }
-        }
-        if (f)
-            fclose(f);
-    }
-    remove(out);
-    return ir / (double)steps;
-}
-
 int main(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "--help")) {
@@ -149,8 +115,8 @@ int main(int argc, char **argv)
     printf("sim_early_stop_saving_pct=%.1f\n", 100.0 * (1.0 - t_es / t_nl));
     printf("sim_step_s=%g\n", MS_TURN_DEFAULT_DT_S);
     fprintf(stderr, "bench_model: callgrind...\n");
-    double ir = callgrind_instructions(10000, "nonlinear", "ms_vehicle_step");
-    double irb = callgrind_instructions(10000, "bicycle", "ms_bicycle_step");
+    double ir = ms_bench_callgrind_per_step("ms_vehicle_step", 10000, "nonlinear");
+    double irb = ms_bench_callgrind_per_step("ms_bicycle_step", 10000, "bicycle");
     if (ir > 0) {
         printf("sim_step_instructions=%.0f\n", ir);
         printf("sim_step_instructions_bicycle=%.0f\n", irb);
