@@ -3,7 +3,7 @@ CORE_SRCS += core/ms_e2e.c core/ms_proto.c core/ms_node.c
 
 # The DBC generator (host tool) and its library part shared with the tests.
 PROGRAMS += $(BUILD)/ms_dbcgen
-$(BUILD)/ms_dbcgen: $(call obj,tools/ms_dbcgen.c tools/ms_dbc.c) $(LIBCORE)
+$(BUILD)/ms_dbcgen: $(call obj,tools/ms_dbcgen.c tools/ms_dbc.c sim/ms_atomic_file.c) $(LIBCORE)
 	$(LINK)
 
 CAN_TESTS := $(BUILD)/tests/can/test_e2e $(BUILD)/tests/can/test_proto $(BUILD)/tests/can/test_dbc

@@ -1,14 +1,16 @@
 /* ms_dbcgen - print data/multisteer.dbc from the protocol table in core/ms_proto.c. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "ms_atomic_file.h"
 #include "ms_dbc.h"
 
 static void usage(FILE *f)
 {
     fprintf(f, "usage: ms_dbcgen [-o FILE]\n"
                "Print the multisteer CAN protocol (core/ms_proto.c) as a DBC file:\n"
-               "to stdout, or to FILE (written to FILE.tmp, then renamed).\n");
+               "to stdout, or to FILE (written to a temp file beside it, then renamed).\n");
 }
 
 int main(int argc, char **argv)
@@ -28,20 +30,19 @@ int main(int argc, char **argv)
     }
     if (!out)
         return ms_dbc_write(stdout) == 0 && fflush(stdout) == 0 ? 0 : 1;
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", out) >= (int)sizeof tmp) {
-        fprintf(stderr, "ms_dbcgen: output path too long\n");
-        return 2;
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, out) != 0) {
+        const int e = errno;
+        fprintf(stderr, "ms_dbcgen: %s: cannot create its temp file: %s\n", out, strerror(e));
+        return e == ENAMETOOLONG ? 2 : 1;
     }
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        perror(tmp);
+    if (ms_dbc_write(af.f) != 0) {
+        ms_atomic_abort(&af);
+        fprintf(stderr, "ms_dbcgen: %s: write failed\n", out);
         return 1;
     }
-    int rc = ms_dbc_write(f);
-    if (fclose(f) != 0 || rc != 0 || rename(tmp, out) != 0) {
-        perror(out);
-        remove(tmp);
+    if (ms_atomic_commit(&af) != 0) {
+        fprintf(stderr, "ms_dbcgen: %s: %s\n", out, strerror(errno));
         return 1;
     }
     return 0;

@@ -27,6 +27,7 @@
 
 #include "linux/ms_hal_linux.h"
 #include "mem/ms_hal_mem.h"
+#include "ms_atomic_file.h"
 #include "ms_node.h"
 
 #define PERIOD_MIN_US 1000u       /* 1 kHz */
@@ -628,24 +629,28 @@ int main(int argc, char **argv)
         fprintf(stderr, "steerd: out of memory\n");
         return 1;
     }
-    char log_tmp[PATH_MAX];
+    ms_atomic_file log_file = { 0 };
     if (d.opt.log) {
-        if (snprintf(log_tmp, sizeof log_tmp, "%s.tmp", d.opt.log) >= (int)sizeof log_tmp) {
-            fprintf(stderr, "steerd: --log: path too long\n");
-            return 2;
+        if (ms_atomic_open(&log_file, d.opt.log) != 0) {
+            const int e = errno;
+            fprintf(stderr, "steerd: --log: cannot create a temp file for '%s': %s\n", d.opt.log, strerror(e));
+            return e == ENAMETOOLONG ? 2 : 1;
         }
-        d.log = fopen(log_tmp, "w");
+        d.log = log_file.f;
         d.log_buf = malloc(LOG_BUF_BYTES);
-        if (!d.log || !d.log_buf) {
-            fprintf(stderr, "steerd: --log: cannot create '%s': %s\n", log_tmp, strerror(errno));
+        if (!d.log_buf) {
+            ms_atomic_abort(&log_file);
+            fprintf(stderr, "steerd: --log: out of memory for the log buffer\n");
             return 1;
         }
         /* A large buffer set now: the loop's fprintf calls then only copy. */
         setvbuf(d.log, d.log_buf, _IOFBF, LOG_BUF_BYTES);
     }
 
-    if (open_can(&d) != 0)
+    if (open_can(&d) != 0) {
+        ms_atomic_abort(&log_file);   /* no run, no log: leave no temp file behind */
         return 1;
+    }
     const uint32_t ids[] = { MS_ID_DEMAND, MS_ID_SPEED };
     if (ms_hal_can_set_filters(&d.hal, ids, 2) != MS_HAL_OK)
         fprintf(stderr, "steerd: warning: cannot install receive filters; the node ignores other frames itself\n");
@@ -669,7 +674,7 @@ int main(int argc, char **argv)
 
     int rc = 0;
     if (d.log) {
-        if (fclose(d.log) != 0 || rename(log_tmp, d.opt.log) != 0) {
+        if (ms_atomic_commit(&log_file) != 0) {
             fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, strerror(errno));
             rc = 1;
         }

@@ -56,7 +56,7 @@ while read -r line; do
   v=$(( 16#${hex:8:2}${hex:6:2}${hex:4:2} )); [ $v -ge 8388608 ] && v=$((v - 16777216))
   [ "$v" = "$raw" ] || bad=$((bad + 1))
 done < "$tmp/cmd.log"
-if [ "$lines" = 200 ] && [ $bad -eq 0 ] && [ ! -e "$tmp/cmd.log.tmp" ]; then pass log
+if [ "$lines" = 200 ] && [ $bad -eq 0 ] && ! ls "$tmp"/cmd.log.tmp* > /dev/null 2>&1; then pass log
 else fail log "lines=$lines (want 200), mismatching frames=$bad"; fi
 
 # Lockstep mode: one step per demand frame, no watchdog steps while fed.
@@ -68,10 +68,10 @@ else fail rx_mem "rc=$rc $(grep -E '^(steps|demand_ok|watchdog_steps)=' "$tmp/r.
 # SIGTERM: clean stop, summary, log renamed into place.
 "$SD" --can mem --no-rt --log "$tmp/t.log" > "$tmp/t.out" 2>&1 &
 pid=$!
-for _ in $(seq 50); do [ -e "$tmp/t.log.tmp" ] && break; sleep 0.1; done
+for _ in $(seq 50); do ls "$tmp"/t.log.tmp* > /dev/null 2>&1 && break; sleep 0.1; done
 sleep 0.3
 kill -TERM $pid; wait $pid; rc=$?
-if [ $rc -eq 0 ] && [ "$(kv steps "$tmp/t.out")" -gt 0 ] 2>/dev/null && [ -s "$tmp/t.log" ] && [ ! -e "$tmp/t.log.tmp" ]; then
+if [ $rc -eq 0 ] && [ "$(kv steps "$tmp/t.out")" -gt 0 ] 2>/dev/null && [ -s "$tmp/t.log" ] && ! ls "$tmp"/t.log.tmp* > /dev/null 2>&1; then
   pass sigterm
 else fail sigterm "rc=$rc steps=$(kv steps "$tmp/t.out")"; fi
 
