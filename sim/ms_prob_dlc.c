@@ -194,3 +194,92 @@ void ms_prob_dlc_problem(ms_prob_dlc *d, ms_ga_problem *p)
     p->station_stride = 3;
     p->ctx = d;
 }
+
+/* cost for the polish (minimised); a run the maneuver refuses or that broke off is worse than any */
+static double polish_cost(const ms_prob_dlc *d, double *x, unsigned *evals)
+{
+    for (unsigned k = 0; k < d->n_genes; k++)
+        x[k] = x[k] < d->lo[k] ? d->lo[k] : (x[k] > d->hi[k] ? d->hi[k] : x[k]);
+    ms_dlc_result res;
+    (*evals)++;
+    return ms_prob_dlc_simulate(d, x, NULL, &res) == MS_DLC_OK ? res.cost_mm : 1e12;
+}
+
+unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned max_evals, double *out,
+                            double *cost_mm)
+{
+    enum { NMAX = MS_DLC_GENES_MAX, ITER_MAX = 600 };
+    const unsigned n = d->n_genes;
+    double x[NMAX + 1][NMAX], f[NMAX + 1], best[NMAX];
+    unsigned evals = 0;
+    const unsigned budget = max_evals ? max_evals - 1 : 0; /* one kept for the final re-run */
+    memcpy(best, start, n * sizeof best[0]);
+    double fbest = polish_cost(d, best, &evals);
+    for (unsigned rs = 0; fbest > 0.0 && evals + n + 2 <= budget; rs++) {
+        const double step = (rs % 2) ? 0.05 : 0.2;
+        for (unsigned i = 0; i <= n; i++) {
+            memcpy(x[i], best, n * sizeof best[0]);
+            if (i)
+                x[i][i - 1] += x[i][i - 1] + step <= d->hi[i - 1] ? step : -step;
+            f[i] = i ? polish_cost(d, x[i], &evals) : fbest;
+        }
+        for (unsigned it = 0; it < ITER_MAX && evals + 2 <= budget; it++) {
+            /* insertion sort: best first */
+            for (unsigned i = 1; i <= n; i++)
+                for (unsigned j = i; j > 0 && f[j] < f[j - 1]; j--) {
+                    const double t = f[j];
+                    f[j] = f[j - 1];
+                    f[j - 1] = t;
+                    double tx[NMAX];
+                    memcpy(tx, x[j], sizeof tx);
+                    memcpy(x[j], x[j - 1], sizeof tx);
+                    memcpy(x[j - 1], tx, sizeof tx);
+                }
+            if (f[0] <= 0.0)
+                break;
+            double cen[NMAX] = {0}, xr[NMAX];
+            for (unsigned i = 0; i < n; i++)
+                for (unsigned k = 0; k < n; k++)
+                    cen[k] += x[i][k] / n;
+            for (unsigned k = 0; k < n; k++)
+                xr[k] = cen[k] + (cen[k] - x[n][k]);
+            const double fr = polish_cost(d, xr, &evals);
+            if (fr < f[0]) {
+                double xe[NMAX];
+                for (unsigned k = 0; k < n; k++)
+                    xe[k] = cen[k] + 2.0 * (cen[k] - x[n][k]);
+                const double fe = polish_cost(d, xe, &evals);
+                memcpy(x[n], fe < fr ? xe : xr, sizeof xe);
+                f[n] = fe < fr ? fe : fr;
+            } else if (fr < f[n - 1]) {
+                memcpy(x[n], xr, sizeof xr);
+                f[n] = fr;
+            } else {
+                double xc[NMAX];
+                for (unsigned k = 0; k < n; k++)
+                    xc[k] = cen[k] + 0.5 * (x[n][k] - cen[k]);
+                const double fc = polish_cost(d, xc, &evals);
+                if (fc < f[n]) {
+                    memcpy(x[n], xc, sizeof xc);
+                    f[n] = fc;
+                } else {
+                    for (unsigned i = 1; i <= n && evals < budget; i++) {
+                        for (unsigned k = 0; k < n; k++)
+                            x[i][k] = x[0][k] + 0.5 * (x[i][k] - x[0][k]);
+                        f[i] = polish_cost(d, x[i], &evals);
+                    }
+                }
+            }
+        }
+        for (unsigned i = 0; i <= n; i++)
+            if (f[i] < fbest) {
+                fbest = f[i];
+                memcpy(best, x[i], n * sizeof best[0]);
+            }
+    }
+    /* the printed 6 decimals are what a user re-runs: report the cost of exactly those */
+    for (unsigned k = 0; k < n; k++)
+        out[k] = round(best[k] * 1e6) / 1e6;
+    *cost_mm = polish_cost(d, out, &evals);
+    return evals;
+}

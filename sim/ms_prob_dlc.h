@@ -89,4 +89,12 @@ void ms_prob_dlc_params(const ms_prob_dlc *d, const double *genes, ms_lane_param
 ms_dlc_status ms_prob_dlc_simulate(const ms_prob_dlc *d, const double *genes, ms_trace *trace,
                                    ms_dlc_result *res);
 
+/* Nelder-Mead polish from start (d->n_genes genes), off the 0.01 grid: simplex steps 0.2 then 0.05
+ * (deg / s) alternating over restarts from the best point, each restart at most 600 iterations,
+ * genes clamped to d's bounds; stops at cost 0 or after max_evals lane changes.  The result is
+ * rounded to 1e-6 and re-run, so *cost_mm is what `steersim dlc --params` gives for out printed
+ * with 6 decimals.  Serial and deterministic.  Returns the evaluations used (<= max_evals, >= 1). */
+unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned max_evals, double *out,
+                            double *cost_mm);
+
 #endif

@@ -888,6 +888,7 @@ static int parse_angles(const char *opt, const char *s, int32_t mdeg[8])
 
 typedef struct {
     ms_prob_dlc d;
+    unsigned polish; /* --polish N: Nelder-Mead lane changes after the GA (0 = off) */
 } dlc_app;
 
 static int dlc_report(app *a, const ms_ga *ga, const char *dir)
@@ -934,6 +935,31 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
         rc = -1;
     }
     printf("best_params_file=%s\n", path);
+    if (da->polish) {
+        /* the GA works on the thesis's 0.01 grid; the open loop is sensitive below it */
+        double pg[MS_DLC_GENES_MAX], pc;
+        const unsigned pe = ms_prob_dlc_polish(&da->d, best, da->polish, pg, &pc);
+        ms_lane_params pl;
+        ms_prob_dlc_params(&da->d, pg, &pl);
+        double pa[MS_LANE_N_PARAMS];
+        ms_lane_params_to_array(&pl, pa);
+        printf("polish_evaluations=%u\npolished_cost_mm=%.3f\npolished_passed=%d\n", pe, pc, pc <= 0.0 ? 1 : 0);
+        printf("polished_params=%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", pa[0], pa[1], pa[2], pa[3], pa[4], pa[5],
+               pa[6], pa[7]);
+        char ppath[1100];
+        path_in(ppath, sizeof ppath, dir, "polished_params.txt");
+        FILE *pf = fopen(ppath, "w");
+        if (pf) {
+            fprintf(pf, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 after --polish (steersim dlc --params); "
+                        "cost %.3f mm\n%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+                    pc, pa[0], pa[1], pa[2], pa[3], pa[4], pa[5], pa[6], pa[7]);
+            if (fclose(pf))
+                rc = -1;
+        } else {
+            rc = -1;
+        }
+        printf("polished_params_file=%s\n", ppath);
+    }
     path_in(path, sizeof path, dir, "dlc.svg");
     if (ms_plot_dlc_svg(path, &tr, &r, da->d.vp, "best individual: double lane change", err, sizeof err)) {
         fprintf(stderr, "steeropt: %s: %s\n", path, err);
@@ -979,6 +1005,7 @@ static int cmd_dlc(int argc, char **argv)
     double b1 = MS_LANE_B1_FIXED_S;
     int body_basis = 0;
     int free_b1 = 0, wide = 0;
+    unsigned long long polish = 0;
     double b1_lo = MS_DLC_B1_FREE_LO, b1_hi = MS_DLC_B1_FREE_HI;
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     for (int i = 1; i < argc; i++) {
@@ -1005,11 +1032,18 @@ static int cmd_dlc(int argc, char **argv)
                    "  --b1-range LO,HI     its range (default 1.5,3.5 s; allowed 0.5 .. 10)\n"
                    "  --gene-ranges NAME   thesis (default: a U(3, 4.2), c-a U(0, 1), d1-b1 U(0.15, 0.95),\n"
                    "                       b2-d1 U(1.25, 1.75), d2-b2 U(0.4, 1.0)) or wide (a U(1.5, 8),\n"
-                   "                       c-a U(-1, 2), d1-b1 U(0.15, 1.5), b2-d1 U(0.5, 2.5), d2-b2 U(0.2, 1.5))\n%s",
+                   "                       c-a U(-1, 2), d1-b1 U(0.15, 1.5), b2-d1 U(0.5, 2.5), d2-b2 U(0.2, 1.5))\n"
+                   "  --polish N           after the GA, at most N Nelder-Mead lane changes from its best, off\n"
+                   "                       the 0.01 grid (polished_params=, polished_params.txt; default 0 = off)\n%s",
                    common_help);
             return 0;
         } else if (!strcmp(o, "--b1")) {
             if (parse_f(o, v, 0.5, 10.0, &b1))
+                return USAGE_ERR;
+            c.ga_flags_given = 1;
+            i++;
+        } else if (!strcmp(o, "--polish")) {
+            if (parse_u(o, v, 0, 10000000, &polish))
                 return USAGE_ERR;
             c.ga_flags_given = 1;
             i++;
@@ -1091,6 +1125,8 @@ static int cmd_dlc(int argc, char **argv)
             }
             wide = !strcmp(s, "wide");
         }
+        if ((s = ms_ckpt_extra(&h, "polish")))
+            polish = strtoull(s, NULL, 10);
     }
     dlc_app da;
     ms_dlc_opts o;
@@ -1124,6 +1160,9 @@ static int cmd_dlc(int argc, char **argv)
     }
     if (wide)
         add_extra(&a, "gene_ranges", "wide");
+    if (polish)
+        add_extra(&a, "polish", "%llu", polish);
+    da.polish = (unsigned)polish;
     return run_ga(&a, &c, "build/steeropt-dlc");
 }
 

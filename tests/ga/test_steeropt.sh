@@ -195,6 +195,22 @@ if [ $rc -eq 0 ] && cmp -s "$T/fb1/generations.csv" "$T/fbr/generations.csv" \
 else
   fail dlc_free_b1_wide_resumes "exit $rc: $(head -2 "$T/fbr.err"); $(diff <(results "$T/fb1.txt") <(results "$T/fbr.txt") | head -3 | tr '\n' ' ')"
 fi
+# --polish: Nelder-Mead after the GA within its budget, never worse than the GA's best, and
+# steersim reproduces the printed polished cost from the printed parameters
+$SO dlc --pop 4 --max-gen 1 --seed 3 --polish 40 --quiet --out "$T/pol" > "$T/pol.txt" 2> "$T/pol.err"; rc=$?
+pe=$(key "$T/pol.txt" polish_evaluations); pc=$(key "$T/pol.txt" polished_cost_mm); gc=$(key "$T/pol.txt" cost_mm)
+pp=$(key "$T/pol.txt" polished_params)
+sc=""
+[ -n "$pp" ] && [ -x build/steersim ] && sc=$(build/steersim dlc --params "$pp" 2>/dev/null | grep '^cost=' | cut -d= -f2)
+if [ $rc -ne 0 ] || [ -z "$pe" ] || [ -z "$pc" ] || [ ! -s "$T/pol/polished_params.txt" ]; then
+  fail dlc_polish "exit $rc: $(head -2 "$T/pol.err"), polish_evaluations '$pe'"
+elif ! awk -v e="$pe" -v p="$pc" -v g="$gc" 'BEGIN{exit !(e >= 1 && e <= 40 && p <= g + 0.001)}'; then
+  fail dlc_polish "evaluations $pe (budget 40), polished cost $pc vs GA best $gc"
+elif [ -z "$sc" ] || ! awk -v s="$sc" -v p="$pc" 'BEGIN{exit !(s - p < 0.1 && p - s < 0.1)}'; then
+  fail dlc_polish "steersim dlc --params $pp gives cost '$sc', steeropt printed $pc"
+else
+  pass dlc_polish
+fi
 $SO dlc --b1-range 3,2 --out "$T/x" > /dev/null 2> "$T/e7"; rc=$?
 $SO dlc --gene-ranges huge --out "$T/x" > /dev/null 2> "$T/e8"; rc2=$?
 if [ $rc -eq 2 ] && [ $rc2 -eq 2 ] && grep -q -- "--b1-range = '3,2'" "$T/e7" && grep -q 'thesis, wide' "$T/e8"; then
