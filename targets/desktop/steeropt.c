@@ -1017,7 +1017,7 @@ static int cmd_dlc(int argc, char **argv)
             continue;
         if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
             printf("usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
-                   "Tune eq. 5.1 (7 genes, b1 = 3.25 s) until the vehicle passes the NATO double lane\n"
+                   "Tune eq. 5.1 (7 genes, b1 = 3.25 s; 8 with --free-b1) until the vehicle passes the NATO double lane\n"
                    "change at 80 km/h with the given maximum angles (default: the thesis's lane-change\n"
                    "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n"
                    "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
@@ -1026,7 +1026,7 @@ static int cmd_dlc(int argc, char **argv)
                    "                       construction rules of d1, b2, d2 are relative to it\n"
                    "  --lane-basis NAME    track (METHOD.md, default) or body: B of the lane widths is the\n"
                    "                       track or the body width (docs/maneuvers.md: on the track basis\n"
-                   "                       the built-in 8x8's body overhangs the lanes, no run is clean)\n"
+                   "                       the built-in 8x8's corners have 0.14 m per side in the entry lane)\n"
                    "Beyond the thesis (off by default; docs/optimiser.md, lane-change study):\n"
                    "  --free-b1            b1 becomes an 8th gene (first), U(LO, HI) on the 0.01 grid\n"
                    "  --b1-range LO,HI     its range (default 1.5,3.5 s; allowed 0.5 .. 10)\n"
