@@ -27,6 +27,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
 #include "ms_ckpt.h"
 #include "ms_dlc.h"
@@ -924,12 +925,12 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     int rc = 0;
     char path[1100], err[256];
     path_in(path, sizeof path, dir, "best_params.txt");
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fprintf(f, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 (steersim dlc --params)\n");
-        fprintf(f, "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", arr[0], arr[1], arr[2], arr[3], arr[4], arr[5],
+    ms_atomic_file af; /* temp + fsync + rename: a reader never sees half a file */
+    if (ms_atomic_open(&af, path) == 0) {
+        fprintf(af.f, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 (steersim dlc --params)\n");
+        fprintf(af.f, "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", arr[0], arr[1], arr[2], arr[3], arr[4], arr[5],
                 arr[6], arr[7]);
-        if (fclose(f))
+        if (ms_atomic_commit(&af))
             rc = -1;
     } else {
         rc = -1;
@@ -948,12 +949,12 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
                pa[6], pa[7]);
         char ppath[1100];
         path_in(ppath, sizeof ppath, dir, "polished_params.txt");
-        FILE *pf = fopen(ppath, "w");
-        if (pf) {
-            fprintf(pf, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 after --polish (steersim dlc --params); "
-                        "cost %.3f mm\n%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
+        ms_atomic_file pf;
+        if (ms_atomic_open(&pf, ppath) == 0) {
+            fprintf(pf.f, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 after --polish (steersim dlc --params); "
+                          "cost %.3f mm\n%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
                     pc, pa[0], pa[1], pa[2], pa[3], pa[4], pa[5], pa[6], pa[7]);
-            if (fclose(pf))
+            if (ms_atomic_commit(&pf))
                 rc = -1;
         } else {
             rc = -1;
