@@ -80,12 +80,11 @@ bench: programs $(BENCHES)
 
 check: $(CHECKS)
 
-# Every C directory (product, programs, tools and tests).  One suppression that
-# cannot be inline yet: tests/ga/test_ga.c (another engineer's file, to be made
-# inline there) reads seen[j] only for j < n, all written: a false uninitvar.
+# Every C directory (product, programs, tools and tests); false positives are
+# suppressed inline, next to the code, with the reason.
 CPPCHECK_DIRS := core hal sim targets tools tests
 CPPCHECK_CMD := cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability \
-  --std=c11 --inline-suppr --suppress=uninitvar:tests/ga/test_ga.c \
+  --std=c11 --inline-suppr \
   -Icore -Ihal -Isim -Itests -Itools -Itargets/ecu $(CPPCHECK_DIRS)
 cppcheck:
 	$(CPPCHECK_CMD)

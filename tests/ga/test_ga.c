@@ -220,7 +220,7 @@ static void test_rng_streams(void)
     MS_CHECK(ms_rng_next(&a) != ms_rng_next(&b));
     /* Derived seeds: deterministic, and distinct over a grid of (generation, index). */
     MS_CHECK(ms_rng_derive(1, 2, 3) == ms_rng_derive(1, 2, 3));
-    uint64_t seen[64 * 64];
+    static uint64_t seen[64 * 64]; /* 32 KiB: off the stack; only seen[0..n) is read */
     int n = 0, dup = 0;
     for (uint64_t g = 0; g < 64; g++)
         for (uint64_t i = 0; i < 64; i++) {
