@@ -12,11 +12,15 @@
  * All set-up (memory locking, scheduling, buffers) happens before the loop;
  * the loop itself does not allocate.  `--can mem` runs the same loop on the
  * in-memory bus with a built-in vehicle stimulus (no kernel CAN needed).
+ * The maximum angles come from the same steering-configuration file as
+ * steersim's and steerplant's (--config, sim/ms_cfgfile.h), the node's own
+ * timeouts and E2E settings from --node-config.
  */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <inttypes.h>
 #include <limits.h>
+#include <math.h>
 #include <sched.h>
 #include <signal.h>
 #include <stdio.h>
@@ -28,7 +32,9 @@
 #include "linux/ms_hal_linux.h"
 #include "mem/ms_hal_mem.h"
 #include "ms_atomic_file.h"
+#include "ms_cfgfile.h"
 #include "ms_node.h"
+#include "ms_turn.h"
 
 #define PERIOD_MIN_US 1000u       /* 1 kHz */
 #define PERIOD_MAX_US 1000000u
@@ -42,7 +48,9 @@ typedef struct {
     const char *can;
     uint32_t period_us;
     trigger_mode trigger;
-    const char *config;
+    const char *config;           /* multisteer-maxangles file (sim/ms_cfgfile.h) */
+    const char *node_config;      /* the node's own key = value settings */
+    const char *angles;           /* --angles L1,..,R4, deg, thesis signs */
     const char *log;
     uint64_t cycles;              /* 0: until SIGINT/SIGTERM */
     bool no_rt;
@@ -69,10 +77,17 @@ static void usage(FILE *f)
             "                      also the core's step length\n"
             "  --trigger MODE      'period' (fixed period, default) or 'rx' (one step per\n"
             "                      received demand frame; watchdog steps after the timeout)\n"
-            "  --config FILE       steering configuration, key = value lines:\n"
-            "                        max_angles_mdeg = L1,..,L4,R1,..,R4  (thesis convention, mdeg)\n"
+            "  --config FILE       maximum wheel angles from a steering-configuration file\n"
+            "                      (steeropt's best.cfg, as steersim --config; format in\n"
+            "                      sim/ms_cfgfile.h: format = multisteer-maxangles 1, L1..R4)\n"
+            "  --angles L1,..,L4,R1,..,R4\n"
+            "                      maximum wheel angles, deg, thesis signs (left turn), as\n"
+            "                      steersim --angles; instead of --config (default: the original)\n"
+            "  --node-config FILE  the node's settings, key = value lines:\n"
             "                        demand_timeout_us, speed_timeout_us  (1000..10000000)\n"
             "                        max_delta (1..15)  heartbeat_period_us (1000..10000000)\n"
+            "                        max_angles_mdeg = L1,..,L4,R1,..,R4  (thesis signs, mdeg;\n"
+            "                        not together with --config or --angles)\n"
             "  --log FILE          one key=value line per sent wheel command (temp + rename at exit)\n"
             "  --cycles N          stop after N steps (default 0: run until SIGINT/SIGTERM)\n"
             "  --no-rt             do not try mlockall / SCHED_FIFO\n"
@@ -102,7 +117,7 @@ static int parse_u64(const char *field, const char *s, uint64_t lo, uint64_t hi,
 static bool takes_value(const char *a)
 {
     static const char *const opts[] = { "--can", "--period-us", "--trigger", "--config",
-                                        "--log", "--cycles", "--priority" };
+                                        "--node-config", "--angles", "--log", "--cycles", "--priority" };
     for (size_t k = 0; k < sizeof opts / sizeof opts[0]; k++)
         if (!strcmp(a, opts[k]))
             return true;
@@ -111,7 +126,7 @@ static bool takes_value(const char *a)
 
 static int parse_args(int argc, char **argv, options *o)
 {
-    *o = (options){ NULL, 10000u, TRIG_PERIOD, NULL, NULL, 0, false, 80 };
+    *o = (options){ NULL, 10000u, TRIG_PERIOD, NULL, NULL, NULL, NULL, 0, false, 80 };
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         uint64_t v;
@@ -148,6 +163,10 @@ static int parse_args(int argc, char **argv, options *o)
             }
         } else if (!strcmp(a, "--config")) {
             o->config = val;
+        } else if (!strcmp(a, "--node-config")) {
+            o->node_config = val;
+        } else if (!strcmp(a, "--angles")) {
+            o->angles = val;
         } else if (!strcmp(a, "--log")) {
             o->log = val;
         } else if (!strcmp(a, "--cycles")) {
@@ -167,15 +186,21 @@ static int parse_args(int argc, char **argv, options *o)
         fprintf(stderr, "steerd: --can IFACE is required (see --help)\n");
         return -1;
     }
+    if (o->config && o->angles) {
+        fprintf(stderr, "steerd: give --angles or --config, not both\n");
+        return -1;
+    }
     return 0;
 }
 
-/* Configuration file: key = value lines, '#' comments.  Unknown keys are errors. */
-static int load_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par, ms_node_cfg *ncfg)
+/* Node configuration file: key = value lines, '#' comments.  Unknown keys are
+ * errors.  *had_angles tells whether it set max_angles_mdeg. */
+static int load_node_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par, ms_node_cfg *ncfg,
+                            bool *had_angles)
 {
     FILE *f = fopen(path, "r");
     if (!f) {
-        fprintf(stderr, "steerd: --config: cannot open '%s': %s\n", path, strerror(errno));
+        fprintf(stderr, "steerd: --node-config: cannot open '%s': %s\n", path, strerror(errno));
         return -1;
     }
     char line[1024];
@@ -229,8 +254,10 @@ static int load_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par
                         (unsigned)cfg->n_axles, (unsigned)cfg->n_axles);
                 rc = -1;
             }
-            if (rc == 0)
+            if (rc == 0) {
                 ms_config_from_thesis_mdeg(cfg, mdeg);
+                *had_angles = true;
+            }
         } else if (!strcmp(key, "demand_timeout_us")) {
             rc = parse_u64(field, val, 1000, 10000000, &v);
             par->demand_timeout_us = (uint32_t)v;
@@ -251,6 +278,81 @@ static int load_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par
     }
     fclose(f);
     return rc;
+}
+
+/* The maximum angles of --angles (deg, thesis signs, as steersim turn) into
+ * thesis millidegrees; 0 on success, else -1 after a message. */
+static int parse_angles(const char *angles, unsigned nw, int32_t *mdeg)
+{
+    const char *s = angles;
+    unsigned n = 0;
+    while (*s) {
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(s, &end);
+        if (end == s || errno == ERANGE || !isfinite(v) || fabs(v) > 60.0 || n >= nw || (*end && *end != ',')) {
+            fprintf(stderr, "steerd: --angles = '%s' is invalid (allowed: %u comma-separated angles in deg, "
+                            "|angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
+            return -1;
+        }
+        mdeg[n++] = (int32_t)lround(v * 1000.0);
+        s = *end ? end + 1 : end;
+    }
+    if (n != nw) {
+        fprintf(stderr, "steerd: --angles has %u values, the vehicle needs %u (L1..L%u,R1..R%u)\n", n, nw,
+                nw / 2, nw / 2);
+        return -1;
+    }
+    return 0;
+}
+
+/* The steering configuration: the node settings of --node-config, then the
+ * maximum angles of --config (steeropt's best.cfg) or --angles, which must not
+ * also come from the node settings; 0 on success, else -1 after a message. */
+static int load_steering(const options *o, ms_steer_cfg *cfg, ms_steer_params *par, ms_node_cfg *ncfg)
+{
+    bool node_angles = false;
+    if (o->node_config && load_node_config(o->node_config, cfg, par, ncfg, &node_angles) != 0)
+        return -1;
+    if (!o->config && !o->angles)
+        return 0;
+    const char *opt = o->config ? "--config" : "--angles";
+    if (node_angles) {
+        fprintf(stderr, "steerd: %s and max_angles_mdeg in --node-config %s both give the maximum angles: "
+                        "give them once\n", opt, o->node_config);
+        return -1;
+    }
+    /* The node drives the reference 8x8 (ms_cfg_original's geometry). */
+    const ms_vehicle_params *vp = &ms_vehicle_ref8x8;
+    const unsigned nw = 2u * vp->n_axles;
+    int32_t mdeg[2 * MS_MAX_AXLES];
+    if (o->config) {
+        ms_maxangles ma;
+        char err[512];
+        if (ms_cfgfile_load(o->config, &ma, err, sizeof err) != 0) {
+            fprintf(stderr, "steerd: --config: %s\n", err);
+            static const char *const node_keys[] = { "'max_angles_mdeg'", "'demand_timeout_us'",
+                                                     "'speed_timeout_us'", "'max_delta'", "'heartbeat_period_us'" };
+            for (size_t k = 0; k < sizeof node_keys / sizeof node_keys[0]; k++)
+                if (strstr(err, node_keys[k])) {
+                    fprintf(stderr, "steerd: (the node's own key = value settings go to --node-config FILE)\n");
+                    break;
+                }
+            return -1;
+        }
+        if (ma.n_axles != vp->n_axles) {
+            fprintf(stderr, "steerd: --config %s has %u axles, the vehicle %u\n", o->config, (unsigned)ma.n_axles,
+                    (unsigned)vp->n_axles);
+            return -1;
+        }
+        memcpy(mdeg, ma.thesis_mdeg, nw * sizeof mdeg[0]);
+    } else if (parse_angles(o->angles, nw, mdeg) != 0) {
+        return -1;
+    }
+    /* As steersim and steerplant build it; validation (and its message) follows in main. */
+    ms_cfg_result cres;
+    (void)ms_turn_steer_cfg(vp, mdeg, cfg, &cres);
+    return 0;
 }
 
 /* Everything the loop touches, allocated once before it starts. */
@@ -601,7 +703,7 @@ int main(int argc, char **argv)
     ms_steer_params par = ms_steer_params_default;
     ms_node_cfg ncfg = ms_node_cfg_default;
     par.step_us = d.opt.period_us;
-    if (d.opt.config && load_config(d.opt.config, &cfg, &par, &ncfg) != 0)
+    if (load_steering(&d.opt, &cfg, &par, &ncfg) != 0)
         return 2;
     ms_cfg_result cres;
     if (ms_config_validate(&cfg, &cres) != MS_CFG_OK) {

@@ -418,6 +418,9 @@ static void usage(FILE *o)
         "maneuver options (as steersim's):\n"
         "  --angles L1,..,Rn    maximum wheel angles, deg, thesis signs (default as steersim;\n"
         "                       give steerd the same configuration)\n"
+        "  --config FILE        maximum wheel angles from a steering-configuration file\n"
+        "                       (steeropt's best.cfg, sim/ms_cfgfile.h; as steersim and\n"
+        "                       steerd --config); instead of --angles\n"
         "  --speed KMH          target speed (turn default 10, lane change 80)\n"
         "  --duration S         simulated time (turn 50, lane change 20)\n"
         "  --window S           turn: analysis window start (default 25)\n"
@@ -447,7 +450,7 @@ static void usage(FILE *o)
 static bool takes_value(const char *a)
 {
     static const char *const opts[] = {
-        "--can", "--mode", "--wait-ms", "--angles", "--params", "--speed", "--duration", "--window",
+        "--can", "--mode", "--wait-ms", "--angles", "--config", "--params", "--speed", "--duration", "--window",
         "--ramp", "--start", "--vehicle", "--tire", "--steer-period-ms", "--dt", "--drop-share",
         "--corrupt-share", "--repeat-share", "--skip-share", "--skip-by", "--delay-at", "--delay-ms",
         "--silence-at", "--silence-ms", "--seed",
@@ -509,7 +512,8 @@ int main(int argc, char **argv)
     double speed_kmh = is_turn ? 10.0 : MS_DLC_SPEED_KMH, duration = -1, wstart = -1, ramp = -1;
     int32_t angles[2 * MS_MAX_AXLES];
     double start_m = -1, dt = -1, steer_period_ms = -1;
-    const char *vehfile = NULL, *tirfile = NULL;
+    const char *vehfile = NULL, *tirfile = NULL, *config = NULL;
+    bool have_angles_opt = false;
     bool allow_unsteady = false;
     int n_angles = 0;
     double lane[MS_LANE_N_PARAMS];
@@ -544,6 +548,9 @@ int main(int argc, char **argv)
                 if (fabs(t[k]) > 89.0) return bad_value(a, v, "angles within -89 .. 89 deg");
                 angles[k] = (int32_t)lrint(t[k] * 1000.0);
             }
+            have_angles_opt = true;
+        } else if (!strcmp(a, "--config")) {
+            config = v;
         } else if (!strcmp(a, "--params")) {
             n_lane = parse_list(v, lane, MS_LANE_N_PARAMS);
             if (n_lane != MS_LANE_N_PARAMS && !(is_slc && n_lane == 4))
@@ -606,6 +613,10 @@ int main(int argc, char **argv)
         return 2;
     }
     p.rng = p.flt.seed;
+    if (config && have_angles_opt) {
+        fprintf(stderr, "steerplant: give --angles or --config, not both\n");
+        return 2;
+    }
 
     static ms_vehicle_params vparams;
     vparams = ms_vehicle_ref8x8;
@@ -620,6 +631,21 @@ int main(int argc, char **argv)
     }
     const ms_vehicle_params *vp = &vparams;
     p.n_axles = vp->n_axles;
+    if (config) {
+        ms_maxangles ma;
+        char cerr[512];
+        if (ms_cfgfile_load(config, &ma, cerr, sizeof cerr) != 0) {
+            fprintf(stderr, "steerplant: --config: %s\n", cerr);
+            return 2;
+        }
+        if (ma.n_axles != vp->n_axles) {
+            fprintf(stderr, "steerplant: --config %s has %u axles, the vehicle %u\n", config,
+                    (unsigned)ma.n_axles, (unsigned)vp->n_axles);
+            return 2;
+        }
+        n_angles = 2 * ma.n_axles;
+        memcpy(angles, ma.thesis_mdeg, (size_t)n_angles * sizeof angles[0]);
+    }
     if (n_angles && n_angles != 2 * vp->n_axles) {
         fprintf(stderr, "steerplant: --angles has %d values: allowed exactly %u (L1..Ln, R1..Rn)\n",
                 n_angles, 2u * vp->n_axles);
@@ -627,18 +653,19 @@ int main(int argc, char **argv)
     }
 
     if (!n_angles && vp->n_axles != 4) {
-        fprintf(stderr, "steerplant: the vehicle has %u axles: give --angles (%u values)\n",
+        fprintf(stderr, "steerplant: the vehicle has %u axles: give --angles (%u values) or --config\n",
                 (unsigned)vp->n_axles, 2u * vp->n_axles);
         return 2;
     }
     /* The steering configuration: only the local mode steers with it; over CAN
-     * steerd has its own (give it the same --angles). */
+     * steerd has its own (give it the same --angles or --config). */
     ms_steer_cfg cfg;
     ms_cfg_result cres;
     const int32_t *mdeg =
         n_angles ? angles : (is_turn ? ms_maxangles_original.thesis_mdeg : ms_dlc_default_angles_mdeg);
     if (ms_turn_steer_cfg(vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
-        fprintf(stderr, "steerplant: --angles: %s (%s)\n", ms_config_error_name(cres.code), cres.field);
+        fprintf(stderr, "steerplant: %s: %s (%s)\n", config ? "--config" : "--angles",
+                ms_config_error_name(cres.code), cres.field);
         return 2;
     }
 

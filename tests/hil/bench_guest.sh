@@ -23,7 +23,7 @@ printf 'demand_timeout_us = 5000000\nspeed_timeout_us = 5000000\n' > "$T/ls.cfg"
 rates=()
 for i in 1 2 3; do
   n0=$(rx_entries)
-  "$B/steerd" --can "$IF" --trigger rx --config "$T/ls.cfg" > "$T/sd$i" 2> /dev/null &
+  "$B/steerd" --can "$IF" --trigger rx --node-config "$T/ls.cfg" > "$T/sd$i" 2> /dev/null &
   sd=$!
   k=0; while [ "$(rx_entries)" -le "$n0" ] && [ $k -lt 100 ]; do sleep 0.1; k=$((k + 1)); done
   "$B/steerplant" turn --can "$IF" --mode lockstep > "$T/pl$i" 2> /dev/null || { kill $sd; exit 1; }

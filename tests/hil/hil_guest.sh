@@ -36,14 +36,26 @@ MAX_SAFE_CYCLES=$((TIMEOUT_MS / PERIOD_MS + 2))
 # set far beyond any scheduling hiccup of the (emulated) machine; otherwise
 # steerd's rx-mode watchdog could insert steps of its own and the loop would
 # no longer be deterministic.  The real-time scenario keeps the 50 ms defaults.
-cat > "$T/lockstep_turn.cfg" <<EOC
+# These are the node's own settings (steerd --node-config).
+cat > "$T/lockstep_node.cfg" <<EOC
 demand_timeout_us = 5000000
 speed_timeout_us = 5000000
 EOC
-cat > "$T/lockstep_dlc.cfg" <<EOC
-max_angles_mdeg = -29000,-16000,13700,27000,-26500,-13600,8390,23000
-demand_timeout_us = 5000000
-speed_timeout_us = 5000000
+# The lane change's maximum angles as a bench user deploys them: a steering-
+# configuration file as steeropt writes it (best.cfg, sim/ms_cfgfile.h), given
+# to steerd and steerplant alike with --config (the values of ms_dlc_default_angles_mdeg).
+cat > "$T/dlc_angles.cfg" <<EOC
+format = multisteer-maxangles 1
+axles = 4
+L1 = -29.0
+L2 = -16.0
+L3 = 13.7
+L4 = 27.0
+R1 = -26.5
+R2 = -13.6
+R3 = 8.39
+R4 = 23.0
+x_source = hil_guest.sh
 EOC
 
 nfail=0
@@ -149,7 +161,7 @@ done
 "$SIM" turn > "$T/turn.sim" 2> "$T/turn.sim.err"
 "$PLANT" turn --mode local > "$T/turn.local" 2> "$T/turn.local.err"
 cap_start turn
-steerd_start turn --trigger rx --config "$T/lockstep_turn.cfg" --log "$T/turn.steerd.log"
+steerd_start turn --trigger rx --node-config "$T/lockstep_node.cfg" --log "$T/turn.steerd.log"
 "$PLANT" turn --can "$IF" --mode lockstep --wait-ms 10000 > "$T/turn.plant" 2> "$T/turn.plant.err"
 prc=$?
 steerd_stop
@@ -195,10 +207,10 @@ check hil_turn_candump_dbc_equals_steerd_log "candump/DBC gives $nw wheel frames
 # ---------------------------------------------------------------------------
 # 4. lane change, lockstep
 "$SIM" dlc > "$T/dlc.sim" 2> /dev/null
-"$PLANT" dlc --mode local > "$T/dlc.local" 2> /dev/null
+"$PLANT" dlc --mode local --config "$T/dlc_angles.cfg" > "$T/dlc.local" 2> /dev/null
 cap_start dlc
-steerd_start dlc --trigger rx --config "$T/lockstep_dlc.cfg"
-"$PLANT" dlc --can "$IF" --mode lockstep --wait-ms 10000 > "$T/dlc.plant" 2> "$T/dlc.plant.err"
+steerd_start dlc --trigger rx --node-config "$T/lockstep_node.cfg" --config "$T/dlc_angles.cfg"
+"$PLANT" dlc --can "$IF" --mode lockstep --wait-ms 10000 --config "$T/dlc_angles.cfg" > "$T/dlc.plant" 2> "$T/dlc.plant.err"
 prc=$?
 steerd_stop
 cap_stop
@@ -219,7 +231,7 @@ check hil_dlc_bus_monitor "$(mon_why dlc)" mon_ok dlc
 # 5. every E2E fault, lockstep (deterministic counts): 8 s of the turn with 4 %
 # of each fault kind on demand and speed frames.
 cap_start faults
-steerd_start faults --trigger rx --config "$T/lockstep_turn.cfg"
+steerd_start faults --trigger rx --node-config "$T/lockstep_node.cfg"
 "$PLANT" turn --can "$IF" --mode lockstep --wait-ms 10000 --duration 8 --window 4 --ramp 2 --allow-unsteady --fault-speed \
   --drop-share 0.04 --corrupt-share 0.04 --repeat-share 0.04 --skip-share 0.04 --seed 7 \
   > "$T/faults.plant" 2> "$T/faults.plant.err"
@@ -277,7 +289,7 @@ echo "hil: real time: safe state after at most $cyc node cycles (allowed $MAX_SA
 # ---------------------------------------------------------------------------
 # 7. cansend: frames made by hand are accepted or rejected as the protocol says.
 cap_start cs
-steerd_start cs --trigger rx --config "$T/lockstep_turn.cfg"
+steerd_start cs --trigger rx --node-config "$T/lockstep_node.cfg"
 send() { cansend "$IF" "$1"; sleep 0.2; }
 send "$("$MK" speed 2.7778 0)"
 send "$("$MK" demand 0.5 0)"            # accepted (first frame: E2E initial)
