@@ -51,6 +51,17 @@ static void on_signal(int sig)
     g_stop = 1;
 }
 
+/* Ctrl-C (SIGINT/SIGTERM) sets g_stop: the run ends after the current generation. */
+static void stop_on_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
 static double now_s(void)
 {
     struct timespec ts;
@@ -268,6 +279,15 @@ static int mkdir_p(const char *dir)
     return 0;
 }
 
+/* The --out directory (and its parents), or a message naming it. */
+static int make_out_dir(const char *dir)
+{
+    if (mkdir_p(dir) == 0)
+        return 0;
+    fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
+    return -1;
+}
+
 static void path_in(char *buf, size_t len, const char *dir, const char *name)
 {
     snprintf(buf, len, "%s/%s", dir, name);
@@ -423,10 +443,8 @@ static int run_ga(app *a, common_opts *c, const char *default_dir)
     char ckpt[1100], csv[1100], tmp[1100];
     path_in(ckpt, sizeof ckpt, dir, "checkpoint.txt");
     path_in(csv, sizeof csv, dir, "generations.csv.part");
-    if (mkdir_p(dir)) {
-        fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
+    if (make_out_dir(dir))
         return 1;
-    }
     const char *field = NULL;
     const ms_ga_status chk = ms_ga_check(&c->set, &a->prob, &field);
     if (chk != MS_GA_OK) {
@@ -451,12 +469,7 @@ static int run_ga(app *a, common_opts *c, const char *default_dir)
         rc = 1;
         goto out;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    stop_on_signals();
 
     const double t0 = now_s();
     uint64_t evals0 = 0;
@@ -648,11 +661,152 @@ static void common_defaults(common_opts *c)
     ms_ga_settings_default(&c->set);
 }
 
+/* ---- subcommand options: one table per command ---------------------------- */
+
+typedef enum {
+    OPT_FLAG,   /* no value: *(int *)dst = 1 */
+    OPT_ULL,    /* integer ulo .. uhi into unsigned long long */
+    OPT_UINT,   /* integer ulo .. uhi into unsigned */
+    OPT_F,      /* number lo .. hi into double */
+    OPT_CHOICE, /* one of the words of choices ("a, b"): its index into int */
+    OPT_CUSTOM, /* parse(opt, value, dst) */
+} opt_kind;
+
+typedef struct {
+    const char *name;
+    opt_kind kind;
+    void *dst;
+    unsigned long long ulo, uhi;
+    double lo, hi;
+    const char *choices;
+    int (*parse)(const char *opt, const char *val, void *dst);
+    int problem; /* part of the problem setup: refused with --resume like a GA setting */
+    int not_with_resume;
+    int *given; /* optional: set to 1 when the option is given */
+} cmd_opt;
+
+#define CMD_MAX_OPTS 16
+#define PARSED_HELP (-1)
+
+/* The index of v among the comma-separated words of choices, -1 if none. */
+static int choice_index(const char *choices, const char *v)
+{
+    if (!v)
+        return -1;
+    const size_t n = strlen(v);
+    for (int k = 0;; k++) {
+        const char *e = strchr(choices, ',');
+        const size_t len = e ? (size_t)(e - choices) : strlen(choices);
+        if (len == n && !strncmp(choices, v, n))
+            return k;
+        if (!e)
+            return -1;
+        choices = e + 2;
+    }
+}
+
+static int parse_opt(const cmd_opt *p, const char *o, const char *v)
+{
+    unsigned long long u;
+    int k;
+    switch (p->kind) {
+    case OPT_FLAG:
+        *(int *)p->dst = 1;
+        return 0;
+    case OPT_ULL:
+        return parse_u(o, v, p->ulo, p->uhi, p->dst);
+    case OPT_UINT:
+        if (parse_u(o, v, p->ulo, p->uhi, &u))
+            return USAGE_ERR;
+        *(unsigned *)p->dst = (unsigned)u;
+        return 0;
+    case OPT_F:
+        return parse_f(o, v, p->lo, p->hi, p->dst);
+    case OPT_CHOICE:
+        if ((k = choice_index(p->choices, v)) < 0)
+            return bad_value(o, v, p->choices);
+        *(int *)p->dst = k;
+        return 0;
+    case OPT_CUSTOM:
+        return p->parse(o, v, p->dst) ? USAGE_ERR : 0;
+    }
+    return USAGE_ERR;
+}
+
+/* The command line of subcommand cmd: the common options, --help (help, then
+ * common_help, on stdout), the command's own opts.  With --resume, the checkpoint
+ * header into *h and its settings into *c (h NULL: the command cannot resume).
+ * Returns 0, PARSED_HELP (exit 0) or the exit code of an error already reported. */
+static int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, const cmd_opt *opts,
+                         size_t n_opts, common_opts *c, ms_ckpt_header *h)
+{
+    int seen[CMD_MAX_OPTS] = {0};
+    if (n_opts > CMD_MAX_OPTS)
+        return 1;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        const int r = parse_common(argc, argv, &i, c);
+        if (r == 2)
+            return USAGE_ERR;
+        if (r == 0)
+            continue;
+        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
+            fputs(help, stdout);
+            fputs(common_help, stdout);
+            return PARSED_HELP;
+        }
+        size_t k = 0;
+        while (k < n_opts && strcmp(o, opts[k].name))
+            k++;
+        if (k == n_opts) {
+            fprintf(stderr, "steeropt %s: unknown option '%s' (see --help)\n", cmd, o);
+            return USAGE_ERR;
+        }
+        if (parse_opt(&opts[k], o, v))
+            return USAGE_ERR;
+        seen[k] = 1;
+        if (opts[k].given)
+            *opts[k].given = 1;
+        if (opts[k].problem)
+            c->ga_flags_given = 1;
+        if (opts[k].kind != OPT_FLAG)
+            i++;
+    }
+    if (!c->resume_dir)
+        return 0;
+    if (!h) {
+        fprintf(stderr, "steeropt %s: --resume is not supported (each run is short; rerun)\n", cmd);
+        return USAGE_ERR;
+    }
+    for (size_t k = 0; k < n_opts; k++)
+        if (seen[k] && opts[k].not_with_resume) {
+            fprintf(stderr, "steeropt: %s cannot be combined with --resume\n", opts[k].name);
+            return USAGE_ERR;
+        }
+    return resume_header(c, cmd, h);
+}
+
+#define ARRAY_LEN(a) (sizeof(a) / sizeof((a)[0]))
+
+/* The run's app: its checkpoint problem name and the vehicle extra every problem records. */
+static void app_init(app *a, const char *name, const common_opts *c)
+{
+    memset(a, 0, sizeof *a);
+    a->name = name;
+    add_vehicle_extra(a, c);
+}
+
+static int need_4_axles(void)
+{
+    fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
+    return 1;
+}
+
 /* ---- turn ----------------------------------------------------------------- */
 
 typedef struct {
     ms_prob_turn t;
-    int preset;
+    unsigned preset;
 } turn_app;
 
 static void print_turn_figures(const char *prefix, const ms_turn_result *r)
@@ -738,130 +892,75 @@ static int turn_report(app *a, const ms_ga *ga, const char *dir)
 }
 
 
-static void turn_help(void)
-{
-    printf("usage: steeropt turn [--run 1..6] [options]\n"
-           "Optimise the 8 maximum steer angles for the 10 km/h steady turn (METHOD.md 3, 4).\n"
-           "  --run N              Table 4.4 preset N (population, operators, biases)\n"
-           "  --bias B1            radius bias b1 of eq. 4.10, 0..1 (b2 = 1 - b1; default 0.5)\n"
-           "  --fitness NAME       biased (eq. 4.10, default) or penalty (eq. 4.6)\n"
-           "  --early-stop         stop each turn once steady (see docs/optimiser.md)\n"
-           "%s",
-           common_help);
-}
+static const char turn_help[] =
+    "usage: steeropt turn [--run 1..6] [options]\n"
+    "Optimise the 8 maximum steer angles for the 10 km/h steady turn (METHOD.md 3, 4).\n"
+    "  --run N              Table 4.4 preset N (population, operators, biases)\n"
+    "  --bias B1            radius bias b1 of eq. 4.10, 0..1 (b2 = 1 - b1; default 0.5)\n"
+    "  --fitness NAME       biased (eq. 4.10, default) or penalty (eq. 4.6)\n"
+    "  --early-stop         stop each turn once steady (see docs/optimiser.md)\n";
 
 static int cmd_turn(int argc, char **argv)
 {
     common_opts c;
     common_defaults(&c);
-    int run = 0, early = 0, bias_given = 0;
+    unsigned run = 0;
+    int early = 0, bias_given = 0, penalty = 0;
     double b1 = 0.5;
-    ms_turn_fitness kind = MS_TURN_FIT_BIASED;
-    int sel_given = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        unsigned long long u;
-        const int r = parse_common(argc, argv, &i, &c);
-        if (r == 2)
-            return USAGE_ERR;
-        if (r == 0) {
-            sel_given = 1;
-            continue;
-        }
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            turn_help();
-            return 0;
-        } else if (!strcmp(o, "--run")) {
-            if (parse_u(o, v, 1, 6, &u))
-                return USAGE_ERR;
-            run = (int)u;
-            i++;
-        } else if (!strcmp(o, "--bias")) {
-            if (parse_f(o, v, 0.0, 1.0, &b1))
-                return USAGE_ERR;
-            bias_given = 1;
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--fitness")) {
-            if (v && !strcmp(v, "biased"))
-                kind = MS_TURN_FIT_BIASED;
-            else if (v && !strcmp(v, "penalty"))
-                kind = MS_TURN_FIT_PENALTY;
-            else
-                return bad_value(o, v, "biased, penalty");
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--early-stop")) {
-            early = 1;
-            c.ga_flags_given = 1;
-        } else {
-            fprintf(stderr, "steeropt turn: unknown option '%s' (see --help)\n", o);
-            return USAGE_ERR;
-        }
-    }
-    (void)sel_given;
+    const cmd_opt opts[] = {
+        {.name = "--run", .kind = OPT_UINT, .dst = &run, .ulo = 1, .uhi = 6, .not_with_resume = 1},
+        {.name = "--bias", .kind = OPT_F, .dst = &b1, .lo = 0.0, .hi = 1.0, .problem = 1, .given = &bias_given},
+        {.name = "--fitness", .kind = OPT_CHOICE, .dst = &penalty, .choices = "biased, penalty", .problem = 1},
+        {.name = "--early-stop", .kind = OPT_FLAG, .dst = &early, .problem = 1},
+    };
+    ms_ckpt_header h;
+    const int r = parse_cmdline(argc, argv, "turn", turn_help, opts, ARRAY_LEN(opts), &c, &h);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
     if (c.resume_dir) {
-        ms_ckpt_header h;
-        if (run) {
-            fprintf(stderr, "steeropt: --run cannot be combined with --resume\n");
-            return USAGE_ERR;
-        }
-        const int r = resume_header(&c, "turn", &h);
-        if (r)
-            return r;
         const char *s;
         if ((s = ms_ckpt_extra(&h, "bias")))
             b1 = strtod(s, NULL);
         if ((s = ms_ckpt_extra(&h, "fitness")))
-            kind = !strcmp(s, "penalty") ? MS_TURN_FIT_PENALTY : MS_TURN_FIT_BIASED;
+            penalty = !strcmp(s, "penalty");
         if ((s = ms_ckpt_extra(&h, "early_stop")))
             early = atoi(s);
         if ((s = ms_ckpt_extra(&h, "run")))
-            run = atoi(s);
+            run = (unsigned)atoi(s);
     } else if (run) {
-        /* the preset first, explicit flags of the same run override it */
+        /* the preset first, then the command line again over it: explicit flags override it */
         common_opts c2;
         common_defaults(&c2);
         apply_preset(&c2.set, &presets[run - 1]);
-        for (int i = 1; i < argc; i++) {
-            if (!strcmp(argv[i], "--run") || !strcmp(argv[i], "--bias") || !strcmp(argv[i], "--fitness")) {
-                i++;
-                continue;
-            }
-            if (parse_common(argc, argv, &i, &c2) == 1 && !strcmp(argv[i], "--early-stop"))
-                continue;
-        }
+        (void)parse_cmdline(argc, argv, "turn", turn_help, opts, ARRAY_LEN(opts), &c2, NULL);
         c.set = c2.set;
         if (!bias_given)
             b1 = presets[run - 1].b1;
     }
+    const ms_turn_fitness kind = penalty ? MS_TURN_FIT_PENALTY : MS_TURN_FIT_BIASED;
     turn_app ta;
     ms_turn_opts to;
     ms_turn_opts_default(&to);
     to.early_stop = early != 0;
     if (setup_vehicle(&c))
         return USAGE_ERR;
-    if (!ms_prob_turn_init(&ta.t, g_vehicle, &to, kind, b1)) {
-        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
-        return 1;
-    }
+    if (!ms_prob_turn_init(&ta.t, g_vehicle, &to, kind, b1))
+        return need_4_axles();
     ta.preset = run;
     app a;
-    memset(&a, 0, sizeof a);
-    a.name = "turn";
-    add_vehicle_extra(&a, &c);
+    app_init(&a, "turn", &c);
     ms_prob_turn_problem(&ta.t, &a.prob);
     a.gene_name = ms_turn_gene_name;
     a.report = turn_report;
     a.ctx = &ta;
-    add_extra(&a, "run", "%d", run);
+    add_extra(&a, "run", "%u", run);
     add_extra(&a, "bias", "%.17g", b1);
     add_extra(&a, "fitness", "%s", kind == MS_TURN_FIT_PENALTY ? "penalty" : "biased");
     add_extra(&a, "early_stop", "%d", early);
     if (kind == MS_TURN_FIT_PENALTY && !c.resume_dir)
         c.set.use_avg_target = c.set.use_best_target = false; /* eq. 4.6 is positive: the J targets do not apply */
     char dflt[64];
-    snprintf(dflt, sizeof dflt, "build/steeropt-turn%s%.0d", run ? "-run" : "", run);
+    snprintf(dflt, sizeof dflt, "build/steeropt-turn%s%.0u", run ? "-run" : "", run);
     return run_ga(&a, &c, dflt);
 }
 
@@ -994,6 +1093,61 @@ static int parse_b1_range(const char *opt, const char *s, double *lo, double *hi
     return 0;
 }
 
+static int opt_angles(const char *opt, const char *val, void *mdeg)
+{
+    return parse_angles(opt, val, mdeg);
+}
+
+/* --config original|FILE: the maximum angles of METHOD.md 1.1 or of a steeropt best.cfg. */
+static int opt_config(const char *opt, const char *val, void *dst)
+{
+    (void)opt;
+    int32_t *mdeg = dst;
+    if (val && !strcmp(val, "original")) {
+        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, 8 * sizeof *mdeg);
+        return 0;
+    }
+    ms_maxangles ma;
+    char err[512];
+    if (!val || ms_cfgfile_load(val, &ma, err, sizeof err)) {
+        fprintf(stderr, "steeropt: --config: %s\n", val ? err : "missing value");
+        return USAGE_ERR;
+    }
+    if (ma.n_axles != 4) {
+        fprintf(stderr, "steeropt: --config %s: %u axles (allowed: 4)\n", val, ma.n_axles);
+        return USAGE_ERR;
+    }
+    memcpy(mdeg, ma.thesis_mdeg, 8 * sizeof *mdeg);
+    return 0;
+}
+
+static int opt_b1_range(const char *opt, const char *val, void *dst)
+{
+    double *range = dst;
+    return parse_b1_range(opt, val, &range[0], &range[1]);
+}
+
+static const char dlc_help[] =
+    "usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
+    "Tune eq. 5.1 (7 genes, b1 = 3.25 s; 8 with --free-b1) until the vehicle passes the NATO double lane\n"
+    "change at 80 km/h with the given maximum angles (default: the thesis's lane-change\n"
+    "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n"
+    "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
+    "  --config original|FILE  maximum angles from METHOD.md 1.1 or a steeropt best.cfg\n"
+    "  --b1 S               the fixed first-peak time (default 3.25 s, the thesis's); the\n"
+    "                       construction rules of d1, b2, d2 are relative to it\n"
+    "  --lane-basis NAME    track (METHOD.md, default) or body: B of the lane widths is the\n"
+    "                       track or the body width (docs/maneuvers.md: on the track basis\n"
+    "                       the built-in 8x8's corners have 0.14 m per side in the entry lane)\n"
+    "Beyond the thesis (off by default; docs/optimiser.md, lane-change study):\n"
+    "  --free-b1            b1 becomes an 8th gene (first), U(LO, HI) on the 0.01 grid\n"
+    "  --b1-range LO,HI     its range (default 1.5,3.5 s; allowed 0.5 .. 10)\n"
+    "  --gene-ranges NAME   thesis (default: a U(3, 4.2), c-a U(0, 1), d1-b1 U(0.15, 0.95),\n"
+    "                       b2-d1 U(1.25, 1.75), d2-b2 U(0.4, 1.0)) or wide (a U(1.5, 8),\n"
+    "                       c-a U(-1, 2), d1-b1 U(0.15, 1.5), b2-d1 U(0.5, 2.5), d2-b2 U(0.2, 1.5))\n"
+    "  --polish N           after the GA, at most N Nelder-Mead lane changes from its best, off\n"
+    "                       the 0.01 grid (polished_params=, polished_params.txt; default 0 = off)\n";
+
 static int cmd_dlc(int argc, char **argv)
 {
     common_opts c;
@@ -1007,106 +1161,23 @@ static int cmd_dlc(int argc, char **argv)
     int body_basis = 0;
     int free_b1 = 0, wide = 0;
     unsigned long long polish = 0;
-    double b1_lo = MS_DLC_B1_FREE_LO, b1_hi = MS_DLC_B1_FREE_HI;
+    double b1_range[2] = {MS_DLC_B1_FREE_LO, MS_DLC_B1_FREE_HI};
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        const int r = parse_common(argc, argv, &i, &c);
-        if (r == 2)
-            return USAGE_ERR;
-        if (r == 0)
-            continue;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
-                   "Tune eq. 5.1 (7 genes, b1 = 3.25 s; 8 with --free-b1) until the vehicle passes the NATO double lane\n"
-                   "change at 80 km/h with the given maximum angles (default: the thesis's lane-change\n"
-                   "angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).\n"
-                   "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
-                   "  --config original|FILE  maximum angles from METHOD.md 1.1 or a steeropt best.cfg\n"
-                   "  --b1 S               the fixed first-peak time (default 3.25 s, the thesis's); the\n"
-                   "                       construction rules of d1, b2, d2 are relative to it\n"
-                   "  --lane-basis NAME    track (METHOD.md, default) or body: B of the lane widths is the\n"
-                   "                       track or the body width (docs/maneuvers.md: on the track basis\n"
-                   "                       the built-in 8x8's corners have 0.14 m per side in the entry lane)\n"
-                   "Beyond the thesis (off by default; docs/optimiser.md, lane-change study):\n"
-                   "  --free-b1            b1 becomes an 8th gene (first), U(LO, HI) on the 0.01 grid\n"
-                   "  --b1-range LO,HI     its range (default 1.5,3.5 s; allowed 0.5 .. 10)\n"
-                   "  --gene-ranges NAME   thesis (default: a U(3, 4.2), c-a U(0, 1), d1-b1 U(0.15, 0.95),\n"
-                   "                       b2-d1 U(1.25, 1.75), d2-b2 U(0.4, 1.0)) or wide (a U(1.5, 8),\n"
-                   "                       c-a U(-1, 2), d1-b1 U(0.15, 1.5), b2-d1 U(0.5, 2.5), d2-b2 U(0.2, 1.5))\n"
-                   "  --polish N           after the GA, at most N Nelder-Mead lane changes from its best, off\n"
-                   "                       the 0.01 grid (polished_params=, polished_params.txt; default 0 = off)\n%s",
-                   common_help);
-            return 0;
-        } else if (!strcmp(o, "--b1")) {
-            if (parse_f(o, v, 0.5, 10.0, &b1))
-                return USAGE_ERR;
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--polish")) {
-            if (parse_u(o, v, 0, 10000000, &polish))
-                return USAGE_ERR;
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--free-b1")) {
-            free_b1 = 1;
-            c.ga_flags_given = 1;
-        } else if (!strcmp(o, "--b1-range")) {
-            if (parse_b1_range(o, v, &b1_lo, &b1_hi))
-                return USAGE_ERR;
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--gene-ranges")) {
-            if (v && !strcmp(v, "thesis"))
-                wide = 0;
-            else if (v && !strcmp(v, "wide"))
-                wide = 1;
-            else
-                return bad_value(o, v, "thesis, wide");
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--lane-basis")) {
-            if (v && !strcmp(v, "track"))
-                body_basis = 0;
-            else if (v && !strcmp(v, "body"))
-                body_basis = 1;
-            else
-                return bad_value(o, v, "track, body");
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--angles")) {
-            if (parse_angles(o, v, mdeg))
-                return USAGE_ERR;
-            c.ga_flags_given = 1;
-            i++;
-        } else if (!strcmp(o, "--config")) {
-            if (v && !strcmp(v, "original")) {
-                memcpy(mdeg, ms_maxangles_original.thesis_mdeg, sizeof mdeg);
-            } else {
-                ms_maxangles ma;
-                char err[512];
-                if (!v || ms_cfgfile_load(v, &ma, err, sizeof err)) {
-                    fprintf(stderr, "steeropt: --config: %s\n", v ? err : "missing value");
-                    return USAGE_ERR;
-                }
-                if (ma.n_axles != 4) {
-                    fprintf(stderr, "steeropt: --config %s: %u axles (allowed: 4)\n", v, ma.n_axles);
-                    return USAGE_ERR;
-                }
-                memcpy(mdeg, ma.thesis_mdeg, sizeof mdeg);
-            }
-            c.ga_flags_given = 1;
-            i++;
-        } else {
-            fprintf(stderr, "steeropt dlc: unknown option '%s' (see --help)\n", o);
-            return USAGE_ERR;
-        }
-    }
+    const cmd_opt opts[] = {
+        {.name = "--b1", .kind = OPT_F, .dst = &b1, .lo = 0.5, .hi = 10.0, .problem = 1},
+        {.name = "--polish", .kind = OPT_ULL, .dst = &polish, .ulo = 0, .uhi = 10000000, .problem = 1},
+        {.name = "--free-b1", .kind = OPT_FLAG, .dst = &free_b1, .problem = 1},
+        {.name = "--b1-range", .kind = OPT_CUSTOM, .dst = b1_range, .parse = opt_b1_range, .problem = 1},
+        {.name = "--gene-ranges", .kind = OPT_CHOICE, .dst = &wide, .choices = "thesis, wide", .problem = 1},
+        {.name = "--lane-basis", .kind = OPT_CHOICE, .dst = &body_basis, .choices = "track, body", .problem = 1},
+        {.name = "--angles", .kind = OPT_CUSTOM, .dst = mdeg, .parse = opt_angles, .problem = 1},
+        {.name = "--config", .kind = OPT_CUSTOM, .dst = mdeg, .parse = opt_config, .problem = 1},
+    };
+    ms_ckpt_header h;
+    const int r = parse_cmdline(argc, argv, "dlc", dlc_help, opts, ARRAY_LEN(opts), &c, &h);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
     if (c.resume_dir) {
-        ms_ckpt_header h;
-        const int r = resume_header(&c, "dlc", &h);
-        if (r)
-            return r;
         const char *s = ms_ckpt_extra(&h, "angles_deg");
         if (!s || parse_angles("checkpoint angles_deg", s, mdeg))
             return 1;
@@ -1117,7 +1188,8 @@ static int cmd_dlc(int argc, char **argv)
         /* checkpoints written before these options lack the keys: the thesis's setup */
         if ((s = ms_ckpt_extra(&h, "free_b1")))
             free_b1 = !strcmp(s, "1");
-        if ((s = ms_ckpt_extra(&h, "b1_range")) && parse_b1_range("checkpoint b1_range", s, &b1_lo, &b1_hi))
+        if ((s = ms_ckpt_extra(&h, "b1_range")) &&
+            parse_b1_range("checkpoint b1_range", s, &b1_range[0], &b1_range[1]))
             return 1;
         if ((s = ms_ckpt_extra(&h, "gene_ranges"))) {
             if (strcmp(s, "thesis") && strcmp(s, "wide")) {
@@ -1137,14 +1209,10 @@ static int cmd_dlc(int argc, char **argv)
     if (setup_vehicle(&c))
         return USAGE_ERR;
     const ms_dlc_ranges ranges = wide ? ms_dlc_ranges_wide() : ms_dlc_ranges_thesis();
-    if (!ms_prob_dlc_init_ex(&da.d, g_vehicle, &o, mdeg, b1, free_b1 != 0, b1_lo, b1_hi, &ranges)) {
-        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
-        return 1;
-    }
+    if (!ms_prob_dlc_init_ex(&da.d, g_vehicle, &o, mdeg, b1, free_b1 != 0, b1_range[0], b1_range[1], &ranges))
+        return need_4_axles();
     app a;
-    memset(&a, 0, sizeof a);
-    a.name = "dlc";
-    add_vehicle_extra(&a, &c);
+    app_init(&a, "dlc", &c);
     ms_prob_dlc_problem(&da.d, &a.prob);
     a.gene_name = free_b1 ? ms_dlc_gene_name_free_b1 : ms_dlc_gene_name;
     a.report = dlc_report;
@@ -1157,7 +1225,7 @@ static int cmd_dlc(int argc, char **argv)
     /* written only when used, so a thesis-setup checkpoint is byte-identical to the older format */
     if (free_b1) {
         add_extra(&a, "free_b1", "1");
-        add_extra(&a, "b1_range", "%.17g,%.17g", b1_lo, b1_hi);
+        add_extra(&a, "b1_range", "%.17g,%.17g", b1_range[0], b1_range[1]);
     }
     if (wide)
         add_extra(&a, "gene_ranges", "wide");
@@ -1218,6 +1286,15 @@ static int calib_report(app *a, const ms_ga *ga, const char *dir)
     return fclose(f) ? -1 : 0;
 }
 
+static const char calib_help[] =
+    "usage: steeropt calibrate [--polish N] [options]\n"
+    "Fit the reference vehicle's unknown parameters (track, axle-position scale, tire\n"
+    "cornering-stiffness scale, CoG height, roll stiffness) so that the original\n"
+    "configuration reproduces\n"
+    "METHOD.md 1.1 (7432.84 mm, 4.6 deg, 0.202 g, 3.658 deg).  Defaults: tournament,\n"
+    "sbx, polynomial, population 40, 60 generations, then N (default 300) Nelder-Mead\n"
+    "turn runs from the GA's best.\n";
+
 static int cmd_calibrate(int argc, char **argv)
 {
     common_opts c;
@@ -1232,52 +1309,21 @@ static int cmd_calibrate(int argc, char **argv)
     c.set.stall_gen = 30;
     calib_app ca;
     ca.polish = 300;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        const int r = parse_common(argc, argv, &i, &c);
-        if (r == 2)
-            return USAGE_ERR;
-        if (r == 0)
-            continue;
-        unsigned long long u;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: steeropt calibrate [--polish N] [options]\n"
-                   "Fit the reference vehicle's unknown parameters (track, axle-position scale, tire\n"
-                   "cornering-stiffness scale, CoG height, roll stiffness) so that the original\n"
-                   "configuration reproduces\n"
-                   "METHOD.md 1.1 (7432.84 mm, 4.6 deg, 0.202 g, 3.658 deg).  Defaults: tournament,\n"
-                   "sbx, polynomial, population 40, 60 generations, then N (default 300) Nelder-Mead\n"
-                   "turn runs from the GA's best.\n%s",
-                   common_help);
-            return 0;
-        } else if (!strcmp(o, "--polish")) {
-            if (parse_u(o, v, 0, 100000, &u))
-                return USAGE_ERR;
-            ca.polish = (unsigned)u;
-            i++;
-        } else {
-            fprintf(stderr, "steeropt calibrate: unknown option '%s' (see --help)\n", o);
-            return USAGE_ERR;
-        }
-    }
-    if (c.resume_dir) {
-        ms_ckpt_header h;
-        const int r = resume_header(&c, "calibrate", &h);
-        if (r)
-            return r;
-    }
+    const cmd_opt opts[] = {
+        {.name = "--polish", .kind = OPT_UINT, .dst = &ca.polish, .ulo = 0, .uhi = 100000},
+    };
+    ms_ckpt_header h;
+    const int r = parse_cmdline(argc, argv, "calibrate", calib_help, opts, ARRAY_LEN(opts), &c, &h);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
     ms_turn_opts to;
     ms_turn_opts_default(&to);
     if (setup_vehicle(&c))
         return USAGE_ERR;
-    if (!ms_prob_calib_init(&ca.cal, g_vehicle, &to)) {
-        fprintf(stderr, "steeropt: the vehicle must have 4 axles\n");
-        return 1;
-    }
+    if (!ms_prob_calib_init(&ca.cal, g_vehicle, &to))
+        return need_4_axles();
     app a;
-    memset(&a, 0, sizeof a);
-    a.name = "calibrate";
-    add_vehicle_extra(&a, &c);
+    app_init(&a, "calibrate", &c);
     ms_prob_calib_problem(&ca.cal, &a.prob);
     a.gene_name = ms_calib_gene_name;
     a.report = calib_report;
@@ -1314,6 +1360,11 @@ static int sphere_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *ou
     return 0;
 }
 
+static const char sphere_help[] =
+    "usage: steeropt sphere [--eval-delay-us N] [options]\n"
+    "A synthetic 8-gene problem (maximise -sum (x_k - 1 - k/2)^2 on [-5, 5], 0.01 grid)\n"
+    "for tests and engine benchmarks; --eval-delay-us makes each evaluation sleep.\n";
+
 static int cmd_sphere(int argc, char **argv)
 {
     common_opts c;
@@ -1322,35 +1373,14 @@ static int cmd_sphere(int argc, char **argv)
     c.set.use_best_target = false;
     sphere_app sa;
     memset(&sa, 0, sizeof sa);
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        const int r = parse_common(argc, argv, &i, &c);
-        if (r == 2)
-            return USAGE_ERR;
-        if (r == 0)
-            continue;
-        unsigned long long u;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: steeropt sphere [--eval-delay-us N] [options]\n"
-                   "A synthetic 8-gene problem (maximise -sum (x_k - 1 - k/2)^2 on [-5, 5], 0.01 grid)\n"
-                   "for tests and engine benchmarks; --eval-delay-us makes each evaluation sleep.\n%s",
-                   common_help);
-            return 0;
-        } else if (!strcmp(o, "--eval-delay-us")) {
-            if (parse_u(o, v, 0, 10000000, &u))
-                return USAGE_ERR;
-            sa.delay_us = (unsigned)u;
-            i++;
-        } else {
-            fprintf(stderr, "steeropt sphere: unknown option '%s' (see --help)\n", o);
-            return USAGE_ERR;
-        }
-    }
+    const cmd_opt opts[] = {
+        {.name = "--eval-delay-us", .kind = OPT_UINT, .dst = &sa.delay_us, .ulo = 0, .uhi = 10000000},
+    };
+    ms_ckpt_header h;
+    const int r = parse_cmdline(argc, argv, "sphere", sphere_help, opts, ARRAY_LEN(opts), &c, &h);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
     if (c.resume_dir) {
-        ms_ckpt_header h;
-        const int r = resume_header(&c, "sphere", &h);
-        if (r)
-            return r;
         const char *s = ms_ckpt_extra(&h, "eval_delay_us");
         if (s)
             sa.delay_us = (unsigned)strtoul(s, NULL, 10);
@@ -1361,9 +1391,7 @@ static int cmd_sphere(int argc, char **argv)
         sa.grid[k] = 0.01;
     }
     app a;
-    memset(&a, 0, sizeof a);
-    a.name = "sphere";
-    add_vehicle_extra(&a, &c);
+    app_init(&a, "sphere", &c);
     a.prob.n_genes = 8;
     a.prob.lo = sa.lo;
     a.prob.hi = sa.hi;
@@ -1408,6 +1436,40 @@ static int run_quiet(const ms_ga_settings *set, const ms_ga_problem *prob, ms_ga
 
 #define SWEEP_MAX 32
 
+typedef struct {
+    double b1[SWEEP_MAX];
+    int n;
+} bias_list;
+
+/* --b1 LIST: 1 .. SWEEP_MAX comma-separated biases in [0, 1]. */
+static int opt_bias_list(const char *opt, const char *val, void *dst)
+{
+    bias_list *l = dst;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", val ? val : "");
+    char *save = NULL;
+    l->n = 0;
+    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (l->n >= SWEEP_MAX || parse_f(opt, tok, 0.0, 1.0, &l->b1[l->n]))
+            return l->n >= SWEEP_MAX ? bad_value(opt, val, "at most 32 biases in [0, 1]") : USAGE_ERR;
+        l->n++;
+    }
+    if (l->n == 0)
+        return bad_value(opt, val, "comma-separated biases in [0, 1]");
+    return 0;
+}
+
+static const char sweep_help[] =
+    "usage: steeropt sweep [--b1 LIST] [--seeds K] [--dlc-gens N] [options]\n"
+    "Run the turning optimisation once per radius bias b1 (default 0.3,0.4,...,0.8) and show\n"
+    "the radius/slip trade-off (--seeds K: K runs per bias, seeds seed..seed+K-1, the best\n"
+    "kept); then test every optimised configuration in the double lane\n"
+    "change: with --dlc-gens 0 (default) by the hand-picked lane-change function of\n"
+    "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
+    "(--dlc-b1 S: its fixed b1, default 3.25 s; --lane-basis track|body as in dlc).\n"
+    "Every run goes to the generation limit or the stall (the J targets are off unless\n"
+    "given). --resume is not supported here.\n";
+
 static int cmd_sweep(int argc, char **argv)
 {
     common_opts c;
@@ -1416,91 +1478,36 @@ static int cmd_sweep(int argc, char **argv)
      * low-b1 runs early and make the points of the trade-off incomparable */
     c.set.use_avg_target = false;
     c.set.use_best_target = false;
-    double b1s[SWEEP_MAX];
-    int nb = 0;
+    bias_list bl;
+    bl.n = 0;
     unsigned long long dlc_gens = 0, n_seeds = 1;
     double dlc_b1 = MS_LANE_B1_FIXED_S;
     int dlc_body = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        const int r = parse_common(argc, argv, &i, &c);
-        if (r == 2)
-            return USAGE_ERR;
-        if (r == 0)
-            continue;
-        if (!strcmp(o, "--help") || !strcmp(o, "-h")) {
-            printf("usage: steeropt sweep [--b1 LIST] [--seeds K] [--dlc-gens N] [options]\n"
-                   "Run the turning optimisation once per radius bias b1 (default 0.3,0.4,...,0.8) and show\n"
-                   "the radius/slip trade-off (--seeds K: K runs per bias, seeds seed..seed+K-1, the best\n"
-                   "kept); then test every optimised configuration in the double lane\n"
-                   "change: with --dlc-gens 0 (default) by the hand-picked lane-change function of\n"
-                   "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
-                   "(--dlc-b1 S: its fixed b1, default 3.25 s; --lane-basis track|body as in dlc).\n"
-                   "Every run goes to the generation limit or the stall (the J targets are off unless\n"
-                   "given). --resume is not supported here.\n%s",
-                   common_help);
-            return 0;
-        } else if (!strcmp(o, "--b1")) {
-            char buf[512];
-            snprintf(buf, sizeof buf, "%s", v ? v : "");
-            char *save = NULL;
-            nb = 0;
-            for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-                if (nb >= SWEEP_MAX || parse_f("--b1", tok, 0.0, 1.0, &b1s[nb]))
-                    return nb >= SWEEP_MAX ? bad_value(o, v, "at most 32 biases in [0, 1]") : USAGE_ERR;
-                nb++;
-            }
-            if (nb == 0)
-                return bad_value(o, v, "comma-separated biases in [0, 1]");
-            i++;
-        } else if (!strcmp(o, "--seeds")) {
-            if (parse_u(o, v, 1, 100, &n_seeds))
-                return USAGE_ERR;
-            i++;
-        } else if (!strcmp(o, "--lane-basis")) {
-            if (v && !strcmp(v, "track"))
-                dlc_body = 0;
-            else if (v && !strcmp(v, "body"))
-                dlc_body = 1;
-            else
-                return bad_value(o, v, "track, body");
-            i++;
-        } else if (!strcmp(o, "--dlc-b1")) {
-            if (parse_f(o, v, 0.5, 10.0, &dlc_b1))
-                return USAGE_ERR;
-            i++;
-        } else if (!strcmp(o, "--dlc-gens")) {
-            if (parse_u(o, v, 0, 1000, &dlc_gens))
-                return USAGE_ERR;
-            i++;
-        } else {
-            fprintf(stderr, "steeropt sweep: unknown option '%s' (see --help)\n", o);
-            return USAGE_ERR;
-        }
-    }
-    if (c.resume_dir) {
-        fprintf(stderr, "steeropt sweep: --resume is not supported (each run is short; rerun)\n");
-        return USAGE_ERR;
-    }
+    const cmd_opt opts[] = {
+        {.name = "--b1", .kind = OPT_CUSTOM, .dst = &bl, .parse = opt_bias_list},
+        {.name = "--seeds", .kind = OPT_ULL, .dst = &n_seeds, .ulo = 1, .uhi = 100},
+        {.name = "--lane-basis", .kind = OPT_CHOICE, .dst = &dlc_body, .choices = "track, body"},
+        {.name = "--dlc-b1", .kind = OPT_F, .dst = &dlc_b1, .lo = 0.5, .hi = 10.0},
+        {.name = "--dlc-gens", .kind = OPT_ULL, .dst = &dlc_gens, .ulo = 0, .uhi = 1000},
+    };
+    const int r = parse_cmdline(argc, argv, "sweep", sweep_help, opts, ARRAY_LEN(opts), &c, NULL);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
+    double *const b1s = bl.b1;
+    int nb = bl.n;
     if (nb == 0)
         for (nb = 0; nb < 6; nb++)
             b1s[nb] = 0.3 + 0.1 * nb;
     if (setup_vehicle(&c))
         return USAGE_ERR;
     const char *dir = c.out_dir ? c.out_dir : "build/steeropt-sweep";
-    if (mkdir_p(dir)) {
-        fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
+    if (make_out_dir(dir))
         return 1;
-    }
     const unsigned threads = c.threads ? c.threads : ms_ga_pool_cores();
     ms_ga_pool pool;
     if (ms_ga_pool_start(&pool, threads))
         return 1;
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    stop_on_signals();
     ms_turn_opts to;
     ms_turn_opts_default(&to);
     double rad[SWEEP_MAX], slip[SWEEP_MAX], cost[SWEEP_MAX], J[SWEEP_MAX], genes[SWEEP_MAX][8];
