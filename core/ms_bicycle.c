@@ -16,15 +16,9 @@ static ms_veh_status bfail(ms_vehicle_error *err, ms_veh_status code, const char
 
 ms_veh_status ms_bicycle_reset(ms_bicycle *b, const ms_vehicle_init_opts *ic, ms_vehicle_error *err)
 {
-    if (!ic)
-        return bfail(err, MS_VEH_E_PARAM, "init_opts");
-    if (!ms_isfinite(ic->dt_s) || ic->dt_s <= MS_R(0.0) || ic->dt_s > MS_R(0.02))
-        return bfail(err, MS_VEH_E_DT, "dt_s");
-    if (!ms_isfinite(ic->speed_mps) || ic->speed_mps < MS_VEH_MIN_SPEED_MPS ||
-        ic->speed_mps > MS_VEH_MAX_SPEED_MPS)
-        return bfail(err, MS_VEH_E_SPEED_RANGE, "speed_mps");
-    if (!ms_isfinite(ic->x_m) || !ms_isfinite(ic->y_m) || !ms_isfinite(ic->yaw_rad))
-        return bfail(err, MS_VEH_E_PARAM, "x_m/y_m/yaw_rad");
+    const ms_veh_status st = ms_vehicle_init_opts_check(ic, err);
+    if (st != MS_VEH_OK)
+        return st;
     b->dt = ic->dt_s;
     b->t = 0;
     b->x = ic->x_m;

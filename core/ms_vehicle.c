@@ -5,7 +5,6 @@
 
 #include "ms_rmath.h"
 
-#define MS_VEH_MAX_DT_S MS_R(0.02)
 
 const char *ms_vehicle_status_name(ms_veh_status s)
 {
@@ -179,7 +178,7 @@ ms_veh_status ms_vehicle_check(const ms_vehicle_params *p, ms_vehicle_error *err
     return MS_VEH_OK;
 }
 
-static ms_veh_status check_ic(const ms_vehicle_init_opts *ic, ms_vehicle_error *err)
+ms_veh_status ms_vehicle_init_opts_check(const ms_vehicle_init_opts *ic, ms_vehicle_error *err)
 {
     if (!ic)
         return fail(err, MS_VEH_E_PARAM, "init_opts");
@@ -195,7 +194,7 @@ static ms_veh_status check_ic(const ms_vehicle_init_opts *ic, ms_vehicle_error *
 
 ms_veh_status ms_vehicle_reset(ms_vehicle *v, const ms_vehicle_init_opts *ic, ms_vehicle_error *err)
 {
-    ms_veh_status st = check_ic(ic, err);
+    ms_veh_status st = ms_vehicle_init_opts_check(ic, err);
     if (st != MS_VEH_OK)
         return st;
     const ms_vehicle_params *p = &v->p;
@@ -239,7 +238,7 @@ ms_veh_status ms_vehicle_init(ms_vehicle *v, const ms_vehicle_params *p,
     ms_veh_status st = ms_vehicle_check(p, err);
     if (st != MS_VEH_OK)
         return st;
-    st = check_ic(ic, err);
+    st = ms_vehicle_init_opts_check(ic, err);
     if (st != MS_VEH_OK)
         return st;
     v->p = *p;

@@ -121,6 +121,12 @@ typedef struct {
     ms_real x_m, y_m, yaw_rad;
 } ms_vehicle_init_opts;
 
+/* Largest model step either model accepts, s. */
+#define MS_VEH_MAX_DT_S MS_R(0.02)
+
+/* Check an initial condition (both models): MS_VEH_OK, or the code and field in *err. */
+ms_veh_status ms_vehicle_init_opts_check(const ms_vehicle_init_opts *ic, ms_vehicle_error *err);
+
 /* Caller-owned model state; fields are private to ms_vehicle.c. */
 typedef struct {
     ms_vehicle_params p;
