@@ -20,7 +20,8 @@ $(BUILD)/tests/bench_model: $(call obj,tests/model/bench_model.c) $(LIBSIM) $(LI
 
 # The vehicle model in single precision (-DMS_REAL_FLOAT): its own objects,
 # linked with $(LIBSTEER) alone (the steering core has no ms_real).
-MODEL_FLOAT_SRCS := $(MODEL_SRCS) sim/ms_circle.c sim/ms_trace.c sim/ms_atomic_file.c sim/ms_steer_provider.c sim/ms_turn.c \
+MODEL_FLOAT_SRCS := $(MODEL_SRCS) sim/ms_circle.c sim/ms_trace.c sim/ms_atomic_file.c sim/ms_steer_provider.c sim/ms_turn.c sim/ms_maneuver.c sim/ms_fxbridge.c \
+                    sim/ms_steercfg.c sim/ms_cfgfile.c sim/ms_textfile.c \
                     tests/model/test_vehicle_float.c
 $(BUILD)/obj/float/%.o: %.c
 	@mkdir -p $(@D)
@@ -36,7 +37,7 @@ MODEL_TEST_BINS += $(BUILD)/tests/test_rigid_regress
 TESTS += $(BUILD)/tests/test_rigid_regress
 $(BUILD)/tests/test_rigid_regress: $(call obj,tests/model/test_rigid_regress.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
-# Kingpin geometry (core/ms_kingpin.h) against hand-computed small-angle results.
+# Kingpin geometry (core/model/ms_kingpin.h) against hand-computed small-angle results.
 MODEL_TEST_BINS += $(BUILD)/tests/test_kingpin
 TESTS += $(BUILD)/tests/test_kingpin
 $(BUILD)/tests/test_kingpin: $(call obj,tests/model/test_kingpin.c) $(LIBCORE)

@@ -1,5 +1,5 @@
 /* test_kingpin.c - wheel-angle kinematics about an inclined, offset kingpin
- * (core/ms_kingpin.h) against hand-computed small-angle results and signs. */
+ * (core/model/ms_kingpin.h) against hand-computed small-angle results and signs. */
 #include <math.h>
 
 #include "ms_kingpin.h"

@@ -1,4 +1,4 @@
-/* test_tire.c - the PAC2002 aligning moment and camber terms (core/ms_tire.h)
+/* test_tire.c - the PAC2002 aligning moment and camber terms (core/model/ms_tire.h)
  * against the Magic Formula's published shape and hand-computed slopes. */
 #include <math.h>
 #include <string.h>

@@ -8,6 +8,7 @@
 
 #include "ms_circle.h"
 #include "ms_steer_provider.h"
+#include "ms_steercfg.h"
 #include "ms_test.h"
 #include "ms_test_files.h"
 #include "ms_trace.h"
@@ -93,7 +94,11 @@ static void test_trace_csv(void)
     for (int k = 1; k <= 1000; k++) {
         o.t_s = k * 0.005;
         o.x_m = k;
-        ms_trace_record(&tr, &o, 50.0);
+        ms_sample smp;
+        memset(&smp, 0, sizeof smp);
+        ms_sample_from_out(&o, (uint64_t)k * 5000u, &smp);
+        smp.steer_pct = 50.0;
+        ms_trace_record(&tr, &smp);
     }
     /* 5 s at 0.1 s: the first call, then 0.1, 0.2, .. 5.0: 51 samples due, 30 fit */
     MS_CHECK_EQ_INT(tr.n, 30);
@@ -187,7 +192,7 @@ static void test_provider_and_period(void)
     ms_turn_opts_default(&o);
     ms_steer_cfg cfg;
     ms_cfg_result cres;
-    MS_CHECK(ms_turn_steer_cfg(&ms_vehicle_ref8x8, original_mdeg, &cfg, &cres) == MS_CFG_OK);
+    MS_CHECK(ms_steercfg_for_vehicle(&ms_vehicle_ref8x8, original_mdeg, &cfg, &cres) == MS_CFG_OK);
     counting_provider c = { .calls = 0, .fail_at = -1 };
     MS_CHECK(ms_steer_init(&c.core, &cfg, &ms_steer_params_default) == MS_STEER_OK);
     ms_turn_result r, rl;
