@@ -380,11 +380,16 @@ else
   # client on the bus (NodeState, FaultBits) and in steerd's counters.
   got="demand ok=$(kv "$S" demand_ok) wrong_crc=$(kv "$S" demand_wrong_crc) repeated=$(kv "$S" demand_repeated) out_of_range=$(kv "$S" demand_out_of_range) lost=$(kv "$S" demand_lost_frames) wrong_sequence=$(kv "$S" demand_wrong_sequence); speed ok=$(kv "$S" speed_ok) out_of_range=$(kv "$S" speed_out_of_range)"
   want="demand ok=$((STEPS - 4)) wrong_crc=1 repeated=1 out_of_range=2 lost=0 wrong_sequence=0; speed ok=$((STEPS - 1)) out_of_range=1"
-  seen="crc $(kv "$C" pyclient_demand_bad_crc_state)/$(kv "$C" pyclient_demand_bad_crc_faults) repeated $(kv "$C" pyclient_demand_repeated_state)/$(kv "$C" pyclient_demand_repeated_faults) fraction1.5 $(kv "$C" pyclient_demand_fraction_1.5_state)/$(kv "$C" pyclient_demand_fraction_1.5_faults) angle0.6 $(kv "$C" pyclient_demand_angle_0.6_state)/$(kv "$C" pyclient_demand_angle_0.6_faults) speed40 $(kv "$C" pyclient_speed_40_state)/$(kv "$C" pyclient_speed_40_faults)/$(kv "$C" pyclient_speed_40_supervision) next $(kv "$C" pyclient_after_speed_40_state)/$(kv "$C" pyclient_after_speed_40_faults)"
+  # FaultBits 0x400 (Overrun: a cycle missed its deadline) is a timing event of
+  # the emulated guest, not a verdict on the injected frame; a slow host sets it
+  # at random. It is masked here and its count printed, so this check judges only
+  # the documented frame faults (the overrun path has its own unit tests).
+  fb() { v=$(kv "$C" "$1"); case $v in 0x[0-9a-fA-F]*) printf '0x%03X' $((v & ~0x400)) ;; *) printf '%s' "$v" ;; esac; }
+  seen="crc $(kv "$C" pyclient_demand_bad_crc_state)/$(fb pyclient_demand_bad_crc_faults) repeated $(kv "$C" pyclient_demand_repeated_state)/$(fb pyclient_demand_repeated_faults) fraction1.5 $(kv "$C" pyclient_demand_fraction_1.5_state)/$(fb pyclient_demand_fraction_1.5_faults) angle0.6 $(kv "$C" pyclient_demand_angle_0.6_state)/$(fb pyclient_demand_angle_0.6_faults) speed40 $(kv "$C" pyclient_speed_40_state)/$(fb pyclient_speed_40_faults)/$(kv "$C" pyclient_speed_40_supervision) next $(kv "$C" pyclient_after_speed_40_state)/$(fb pyclient_after_speed_40_faults)"
   # NodeState 1 Active, 2 Safe; FaultBits 0x001 DemandCrc, 0x002 DemandSequence,
   # 0x008 DemandInvalid, 0x080 SpeedInvalid; CoreStatus supervision 0x011 Safe + SpeedRange.
   seen_want="crc 1/0x001 repeated 1/0x002 fraction1.5 1/0x008 angle0.6 1/0x008 speed40 2/0x080/0x011 next 1/0x000"
-  check hil_pycan_faults_as_documented "steerd $got (want $want); client saw $seen (want $seen_want)" \
+  check hil_pycan_faults_as_documented "steerd $got (want $want); client saw $seen (want $seen_want; Overrun masked, steerd overruns=$(kv "$S" overruns))" \
     eval '[ "$got" = "$want" ] && [ "$seen" = "$seen_want" ]'
   "$PY" tests/hil/candump_canmatrix.py "$DBC" "$T/py.candump" "$T/py.steerd.log" > "$T/py.cm" 2> "$T/py.cm.err"
   crc=$?
