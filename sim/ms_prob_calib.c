@@ -61,9 +61,10 @@ ms_turn_status ms_prob_calib_figures(const ms_prob_calib *c, const double *g, do
     ms_prob_calib_apply(c, g, &vp);
     ms_turn_result res;
     const ms_turn_status st = ms_turn_run_local(&vp, &c->opts, ms_maxangles_original.thesis_mdeg, NULL, &res);
-    if (st != MS_TURN_OK) {
+    if (st != MS_TURN_OK || res.lost) {
+        /* a failed run, or one that spun out or left the model's range: no figures */
         *fitness = -1e12;
-        return st;
+        return st != MS_TURN_OK ? st : MS_TURN_E_MODEL;
     }
     fig[0] = res.radius_mm;
     fig[1] = res.max_slip_deg;

@@ -145,7 +145,8 @@ static int turn_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
         ms_trace_init(&tr, buf, PEN_TRACE_N, span / (PEN_TRACE_N - 2), 4);
         trp = &tr;
     }
-    if (ms_prob_turn_simulate(t, g, trp, &res) != MS_TURN_OK) {
+    if (ms_prob_turn_simulate(t, g, trp, &res) != MS_TURN_OK || res.lost) {
+        /* a turn that failed, spun out or left the model's range is infeasible */
         out->fitness = -1e9;
         out->violation = 1.0;
         return 0;

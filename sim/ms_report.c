@@ -20,11 +20,27 @@ int ms_report_turn(FILE *o, const char *prog, const ms_turn_opts *opts, const ms
     fprintf(o, "steady=%d\n", r->steady ? 1 : 0);
     fprintf(o, "simulated_s=%.3f\n", r->simulated_s);
     if (!r->steady) {
-        fprintf(o, "not_steady=%s%s%s%s%s\n", (r->not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
+        fprintf(o, "not_steady=%s%s%s%s%s%s\n", (r->not_steady & MS_TURN_NS_RADIUS_DRIFT) ? "radius_drift," : "",
                 (r->not_steady & MS_TURN_NS_SPEED) ? "speed_off_target," : "",
                 (r->not_steady & MS_TURN_NS_SLIP_DRIFT) ? "slip_drift," : "",
                 (r->not_steady & MS_TURN_NS_LIFTOFF) ? "wheel_lift_off," : "",
-                (r->not_steady & MS_TURN_NS_NO_CIRCLE) ? "not_a_circle," : "");
+                (r->not_steady & MS_TURN_NS_NO_CIRCLE) ? "not_a_circle," : "",
+                (r->not_steady & MS_TURN_NS_LOST) ? "lost," : "");
+        if (r->lost) {
+            /* what happened and when: the state of the last sample */
+            fprintf(o, "lost_reason=%s\nlost_at_s=%.3f\nlost_speed_mps=%.3f\nlost_body_slip_deg=%.2f\n"
+                       "lost_yaw_rate_dps=%.2f\n",
+                    ms_turn_lost_name(r->lost), r->lost_at_s, r->lost_speed_mps, r->lost_body_slip_deg,
+                    r->lost_yaw_rate_dps);
+            fprintf(stderr, "%s: the turn ended at t = %.3f s: %s (speed %.2f m/s, body slip %.1f deg, yaw rate "
+                            "%.1f deg/s); not steady\n",
+                    prog, r->lost_at_s,
+                    r->lost == MS_TURN_LOST_SPIN_OUT    ? "the vehicle spun out"
+                    : r->lost == MS_TURN_LOST_SPEED_LOW ? "its speed fell below the model's range (0.5 m/s)"
+                    : r->lost == MS_TURN_LOST_SPEED_HIGH ? "its speed rose above the model's range (45 m/s)"
+                                                         : "the model's state stopped being finite",
+                    r->lost_speed_mps, r->lost_body_slip_deg, r->lost_yaw_rate_dps);
+        }
         fprintf(o, "radius_half1_mm=%.3f\nradius_half2_mm=%.3f\nmax_speed_dev_mps=%.4f\n", r->radius_half1_mm,
                 r->radius_half2_mm, r->max_speed_dev_mps);
         if (!allow_unsteady) {

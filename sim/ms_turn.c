@@ -34,6 +34,29 @@ const char *ms_turn_status_name(ms_turn_status s)
     return "unknown";
 }
 
+const char *ms_turn_lost_name(ms_turn_lost l)
+{
+    switch (l) {
+    case MS_TURN_LOST_NONE: return "none";
+    case MS_TURN_LOST_SPIN_OUT: return "spin-out";
+    case MS_TURN_LOST_SPEED_LOW: return "speed-below-model-range";
+    case MS_TURN_LOST_SPEED_HIGH: return "speed-above-model-range";
+    case MS_TURN_LOST_NOT_FINITE: return "state-not-finite";
+    }
+    return "unknown";
+}
+
+/* The run ends here, reported as not steady with what happened (not as an error:
+ * spinning out or leaving the model's range is what this vehicle does at this speed). */
+static void lose(ms_turn_result *res, ms_turn_lost why, uint64_t t_us, const ms_vehicle_out *last)
+{
+    res->lost = why;
+    res->lost_at_s = (double)t_us * 1e-6;
+    res->lost_speed_mps = (double)last->speed_mps;
+    res->lost_body_slip_deg = atan2((double)last->v_mps, (double)last->u_mps) * R2D;
+    res->lost_yaw_rate_dps = (double)last->yaw_rate_radps * R2D;
+}
+
 void ms_turn_opts_default(ms_turn_opts *o)
 {
     o->model = MS_MODEL_NONLINEAR;
@@ -238,6 +261,16 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
             next_steer_us += o->steer_period_us;
         }
         if (ms_model_step(&m, steer, (ms_real)o->speed_mps, &out, &res->model_err) != MS_VEH_OK) {
+            /* the target was checked above: a speed or state error is the vehicle's own */
+            const ms_veh_status code = res->model_err.code;
+            if (code == MS_VEH_E_SPEED_RANGE || code == MS_VEH_E_NONFINITE) {
+                const ms_turn_lost why = code == MS_VEH_E_NONFINITE ? MS_TURN_LOST_NOT_FINITE
+                                         : (double)out.speed_mps < o->speed_mps ? MS_TURN_LOST_SPEED_LOW
+                                                                                : MS_TURN_LOST_SPEED_HIGH;
+                lose(res, why, t_us, &out);
+                memset(&res->model_err, 0, sizeof res->model_err);
+                break;
+            }
             res->status = MS_TURN_E_MODEL;
             res->field = res->model_err.field;
             return res->status;
@@ -247,6 +280,10 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
             ms_trace_record(trace, &out, demand * 100.0);
 
         uint64_t te_us = (k + 1) * dt_us;   /* time at the end of this step */
+        if (fabs(atan2((double)out.v_mps, (double)out.u_mps)) * R2D > MS_TURN_SPIN_OUT_DEG) {
+            lose(res, MS_TURN_LOST_SPIN_OUT, te_us, &out);
+            break;
+        }
         if (o->early_stop && te_us >= es_next_us && fabs((double)out.yaw_rate_radps) > 1e-6) {
             es_next_us += ES_CHECK_US;
             inst_fig f;
@@ -335,7 +372,7 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
         res->status = MS_TURN_OK;
         return MS_TURN_OK;
     }
-    res->simulated_s = (double)end_us * 1e-6;
+    res->simulated_s = res->lost ? res->lost_at_s : (double)end_us * 1e-6;
 
     /* figures */
     double rad = 0.0;
@@ -383,6 +420,17 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
         ns |= MS_TURN_NS_SLIP_DRIFT;
     if (w.lifted)
         ns |= MS_TURN_NS_LIFTOFF;
+    if (res->lost) {
+        ns |= MS_TURN_NS_LOST;
+        if (w.n == 0.0) {
+            /* lost before the window: there are no figures */
+            res->radius_mm = res->radius_lsq_mm = res->radius_cog_mm = NAN;
+            res->radius_half1_mm = res->radius_half2_mm = res->max_slip_deg = NAN;
+            res->lat_acc_cog_g = res->lat_acc_body_g = res->roll_deg = res->yaw_rate_dps = NAN;
+            res->min_fz_n = res->mean_speed_mps = res->max_speed_dev_mps = NAN;
+            res->max_slip_wheel = -1;
+        }
+    }
     res->not_steady = ns;
     res->steady = ns == 0;
     res->status = MS_TURN_OK;

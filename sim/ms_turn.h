@@ -49,6 +49,22 @@ typedef struct {
 #define MS_TURN_NS_SLIP_DRIFT   0x04u  /* max slip of the halves differs by more than 0.01 deg */
 #define MS_TURN_NS_LIFTOFF      0x08u  /* a wheel lifted off in the window */
 #define MS_TURN_NS_NO_CIRCLE    0x10u  /* the path is not a circle (degenerate fit) */
+#define MS_TURN_NS_LOST         0x20u  /* the run ended before its time: the vehicle spun out or
+                                          left the model's range (lost_reason, lost_at_s) */
+
+/* Why a turn ended before its time (MS_TURN_NS_LOST). */
+typedef enum {
+    MS_TURN_LOST_NONE = 0,
+    MS_TURN_LOST_SPIN_OUT,       /* the body slip angle passed MS_TURN_SPIN_OUT_DEG: the vehicle spins */
+    MS_TURN_LOST_SPEED_LOW,      /* its speed fell below the model's range (MS_VEH_MIN_SPEED_MPS) */
+    MS_TURN_LOST_SPEED_HIGH,     /* its speed rose above the model's range (MS_VEH_MAX_SPEED_MPS) */
+    MS_TURN_LOST_NOT_FINITE      /* the model's state stopped being finite */
+} ms_turn_lost;
+
+/* |body slip angle| (atan2(v, u) at the CoG) beyond which the vehicle is
+ * taken to spin: no vehicle turning on its wheels' circle comes near it (a
+ * CoG a whole radius behind the steered axle gives 45 deg). */
+#define MS_TURN_SPIN_OUT_DEG 60.0
 
 typedef enum {
     MS_TURN_OK = 0,
@@ -81,6 +97,10 @@ typedef struct {
     bool stopped_early;          /* figures are those of the settled state (early_stop) */
     uint8_t n_axles;
     bool left_turn;              /* sense of the turn (from the measured yaw rate) */
+    /* a run that ended before its time (status OK, not steady, MS_TURN_NS_LOST): the
+     * state of the last sample the model gave; the figures cover the window up to it */
+    ms_turn_lost lost;
+    double lost_at_s, lost_speed_mps, lost_body_slip_deg, lost_yaw_rate_dps;
 } ms_turn_result;
 
 /* Defaults of METHOD.md section 3 (nonlinear model, 10 km/h, 50 s, window 25 s, ...). */
@@ -109,5 +129,8 @@ double ms_step_cubic(double t, double t0, double h0, double t1, double h1);
 
 /* Static name of a turn status. */
 const char *ms_turn_status_name(ms_turn_status s);
+
+/* Static key=value name of a lost reason ("spin-out", "speed-below-model-range", ...). */
+const char *ms_turn_lost_name(ms_turn_lost l);
 
 #endif

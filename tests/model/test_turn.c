@@ -166,6 +166,44 @@ static void test_unsteady_window_reported(void)
     MS_CHECK(r.not_steady & (MS_TURN_NS_RADIUS_DRIFT | MS_TURN_NS_SLIP_DRIFT));
 }
 
+/* The turn at speed (issue 13): a vehicle that spins out or leaves the model's
+ * range is a turn that is not steady, reported with the reason and the time,
+ * not an error; the documented speed bounds (0.5 and 45 m/s) run. */
+static void test_lost_turn_reported(void)
+{
+    static const struct {
+        double kmh;
+        ms_turn_lost why;
+    } cases[] = {
+        {1.8, MS_TURN_LOST_SPEED_LOW},   /* the speed loop dips under the model's 0.5 m/s */
+        {20.0, MS_TURN_LOST_SPIN_OUT},   /* full lock at 20 km/h: the reference 8x8 spins */
+        {162.0, MS_TURN_LOST_SPEED_HIGH},
+        {10.0, MS_TURN_LOST_NONE},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        ms_turn_opts o;
+        ms_turn_opts_default(&o);
+        o.speed_mps = cases[i].kmh / 3.6;
+        ms_turn_result r;
+        const ms_turn_status st = ms_turn_run_local(&ms_vehicle_ref8x8, &o, original_mdeg, NULL, &r);
+        MS_CHECK_MSG(st == MS_TURN_OK, "%g km/h: %s (%s)", cases[i].kmh, ms_turn_status_name(st),
+                     r.field ? r.field : "-");
+        MS_CHECK_MSG(r.lost == cases[i].why, "%g km/h: lost %s, expected %s", cases[i].kmh,
+                     ms_turn_lost_name(r.lost), ms_turn_lost_name(cases[i].why));
+        if (cases[i].why == MS_TURN_LOST_NONE) {
+            MS_CHECK(r.steady && !(r.not_steady & MS_TURN_NS_LOST));
+            continue;
+        }
+        MS_CHECK(!r.steady && (r.not_steady & MS_TURN_NS_LOST));
+        MS_CHECK(r.lost_at_s > 0.0 && r.lost_at_s < o.duration_s);
+        MS_CHECK_NEAR(r.simulated_s, r.lost_at_s, 1e-9);
+        if (cases[i].why == MS_TURN_LOST_SPIN_OUT)
+            MS_CHECK(fabs(r.lost_body_slip_deg) > MS_TURN_SPIN_OUT_DEG && r.lost_at_s > o.ramp_s * 0.5);
+        else
+            MS_CHECK(fabs(r.lost_body_slip_deg) < 5.0);
+    }
+}
+
 /* Steering from a custom provider: the maneuver does not depend on the in-process core. */
 typedef struct {
     ms_steer core;
@@ -355,6 +393,7 @@ int main(void)
     MS_RUN(test_provider_params);
     MS_RUN(test_original_turn_steady);
     MS_RUN(test_unsteady_window_reported);
+    MS_RUN(test_lost_turn_reported);
     MS_RUN(test_provider_and_period);
     MS_RUN(test_radius_sensitivity);
     MS_RUN(test_early_stop_equivalence);
