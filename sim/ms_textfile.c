@@ -275,6 +275,18 @@ int ms_text_has_control(const char *s)
     return 0;
 }
 
+int ms_text_args_ok(int argc, char **argv, char *err, size_t errlen)
+{
+    for (int i = 1; i < argc; i++)
+        if (ms_text_has_control(argv[i])) {
+            char vis[400];
+            snprintf(err, errlen, "argument %d '%s' holds a control byte (not allowed in arguments)", i,
+                     ms_text_visible(argv[i], vis, sizeof vis));
+            return -1;
+        }
+    return 0;
+}
+
 const char *ms_text_visible(const char *s, char *buf, size_t cap)
 {
     if (cap == 0)

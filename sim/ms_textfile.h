@@ -63,6 +63,11 @@ int ms_text_numbers(const char *s, double *v, int max);
  * UTF-8), else 0: the command-line layer refuses such arguments. */
 int ms_text_has_control(const char *s);
 
+/* Every program's first check: no argument may hold a control byte (an
+ * escape sequence would reach the terminal through every message that echoes
+ * it).  0, or -1 with "argument N 'VISIBLE' holds a control byte ..." in err. */
+int ms_text_args_ok(int argc, char **argv, char *err, size_t errlen);
+
 /* s with every control byte (C0, DEL, and the C1 controls in UTF-8) written
  * as \xNN, into buf[cap]; a copy that does not fit ends in "..." (the message
  * says it is cut).  Returns buf.  For echoing names and values in messages. */

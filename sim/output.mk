@@ -3,4 +3,5 @@
 #   sim/ms_textfile.c     the file-input policy and line parsing of every reader (.tir, .veh, .cfg, checkpoint, node settings)
 #   sim/ms_report.c       the turn and lane-change reports of steersim and steerplant
 #   sim/ms_outdir.c       an output directory for one run at a time (lock, stale temp files)
-SIM_SRCS += sim/ms_atomic_file.c sim/ms_report.c sim/ms_textfile.c sim/ms_outdir.c
+#   sim/ms_nodecfg.c      the steering node's settings file (steerd --node-config)
+SIM_SRCS += sim/ms_atomic_file.c sim/ms_report.c sim/ms_textfile.c sim/ms_outdir.c sim/ms_nodecfg.c

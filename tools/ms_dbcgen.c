@@ -5,6 +5,7 @@
 
 #include "ms_atomic_file.h"
 #include "ms_dbc.h"
+#include "ms_textfile.h"
 
 static void usage(FILE *f)
 {
@@ -16,6 +17,11 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     const char *out = NULL;
+    char aerr[600];
+    if (ms_text_args_ok(argc, argv, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "ms_dbcgen: %s\n", aerr);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);

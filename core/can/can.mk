@@ -5,7 +5,7 @@ CAN_LIBS := $(LIBCAN) $(LIBSTEER)
 
 # The DBC generator (host tool) and its library part shared with the tests.
 PROGRAMS += $(BUILD)/ms_dbcgen
-$(BUILD)/ms_dbcgen: $(call obj,tools/ms_dbcgen.c tools/ms_dbc.c sim/ms_atomic_file.c) $(CAN_LIBS)
+$(BUILD)/ms_dbcgen: $(call obj,tools/ms_dbcgen.c tools/ms_dbc.c sim/ms_atomic_file.c sim/ms_textfile.c) $(CAN_LIBS)
 	$(LINK)
 
 CAN_TESTS := $(BUILD)/tests/can/test_e2e $(BUILD)/tests/can/test_proto $(BUILD)/tests/can/test_dbc

@@ -1999,6 +1999,11 @@ int main(int argc, char **argv)
         usage(stderr);
         return USAGE_ERR;
     }
+    char aerr[600];
+    if (ms_text_args_ok(argc, argv, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "steeropt: %s\n", aerr);
+        return USAGE_ERR;
+    }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         usage(stdout);
         return 0;

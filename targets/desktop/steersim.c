@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ms_textfile.h"
 #include "steersim.h"
 
 static void usage(FILE *f)
@@ -23,6 +24,11 @@ int main(int argc, char **argv)
 {
     if (argc < 2) {
         usage(stderr);
+        return 2;
+    }
+    char err[600];
+    if (ms_text_args_ok(argc, argv, err, sizeof err) != 0) {
+        fprintf(stderr, "steersim: %s\n", err);
         return 2;
     }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {

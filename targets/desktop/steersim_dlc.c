@@ -7,9 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_atomic_file.h"
 #include "ms_dlc.h"
 #include "ms_plots.h"
 #include "ms_report.h"
+#include "ms_textfile.h"
 #include "ms_tirfile.h"
 #include "ms_trace.h"
 #include "ms_vehfile.h"
@@ -57,29 +59,17 @@ static void usage(FILE *f, const char *cmd)
 /* Parse a comma-separated list of exactly n numbers; 0 or -1. */
 static int parse_list(const char *s, double *v, int n)
 {
-    const char *p = s;
-    for (int i = 0; i < n; i++) {
-        char *end;
-        errno = 0;
-        v[i] = strtod(p, &end);
-        if (end == p || errno != 0 || !isfinite(v[i]))
-            return -1;
-        p = end;
-        if (i + 1 < n) {
-            if (*p != ',')
-                return -1;
-            p++;
-        }
-    }
-    return *p == '\0' ? 0 : -1;
+    double t[2 * MS_MAX_AXLES > MS_LANE_N_PARAMS ? 2 * MS_MAX_AXLES : MS_LANE_N_PARAMS];
+    if (n > (int)(sizeof t / sizeof t[0]) || ms_text_numbers(s, t, n) != n)   /* decimal, read whole */
+        return -1;
+    memcpy(v, t, (size_t)n * sizeof *v);
+    return 0;
 }
 
 static int parse_num(const char *opt, const char *s, double lo, double hi, const char *range, double *v)
 {
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno != 0 || !isfinite(x) || x < lo || x > hi) {
+    double x = 0.0;
+    if (ms_text_number(s, &x) != 0 || x < lo || x > hi) {   /* decimal only, finite */
         fprintf(stderr, "steersim: %s: '%s' is not allowed (allowed: %s)\n", opt, s, range);
         return -1;
     }
@@ -201,6 +191,13 @@ int steersim_dlc_main(int argc, char **argv, int single)
 
     ms_vehicle_params vp = ms_vehicle_ref8x8;
     char verr[1024];
+    /* the outputs are checked before the run: a path that cannot be written fails now */
+    const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
+    for (int k = 0; k < 2; k++)
+        if (outs[k] && ms_atomic_check_target(outs[k], verr, sizeof verr) != 0) {
+            fprintf(stderr, "steersim %s: %s: %s: %s\n", cmd, out_opt[k], outs[k], verr);
+            return 2;
+        }
     if (vehfile && ms_vehfile_load(vehfile, &vp, verr, sizeof verr) != 0) {
         fprintf(stderr, "steersim %s: --vehicle: %s\n", cmd, verr);
         return 2;

@@ -10,9 +10,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
 #include "ms_plots.h"
 #include "ms_report.h"
+#include "ms_textfile.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
@@ -56,10 +58,8 @@ static void turn_usage(FILE *f)
 
 static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
 {
-    char *end = NULL;
-    errno = 0;
-    double v = strtod(s, &end);
-    if (!s[0] || *end || errno == ERANGE || !isfinite(v) || v < lo || v > hi) {
+    double v = 0.0;
+    if (ms_text_number(s, &v) != 0 || v < lo || v > hi) {   /* decimal only, finite */
         fprintf(stderr, "steersim turn: %s = '%s' is invalid (allowed: a number in %g..%g)\n", opt, s, lo, hi);
         return -1;
     }
@@ -155,6 +155,13 @@ int steersim_turn_main(int argc, char **argv)
                 o.duration_s);
         return 2;
     }
+    /* the outputs are checked before the run: a path that cannot be written fails now */
+    const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
+    for (int k = 0; k < 2; k++)
+        if (outs[k] && ms_atomic_check_target(outs[k], err, sizeof err) != 0) {
+            fprintf(stderr, "steersim turn: %s: %s: %s\n", out_opt[k], outs[k], err);
+            return 2;
+        }
     if (vehfile && ms_vehfile_load(vehfile, &vp, err, sizeof err) != 0) {
         fprintf(stderr, "steersim turn: --vehicle: %s\n", err);
         return 2;
@@ -179,21 +186,19 @@ int steersim_turn_main(int argc, char **argv)
         return 2;
     }
     if (angles) {
-        const char *s = angles;
+        double d[2 * MS_MAX_AXLES];
+        const int got = ms_text_numbers(angles, d, (int)nw);   /* read whole, never cut */
+        int bad = got < 0;
+        for (int k = 0; k < got; k++)
+            bad |= fabs(d[k]) > 60.0;
         unsigned n = 0;
-        while (*s) {
-            char *end = NULL;
-            errno = 0;
-            double d = strtod(s, &end);
-            if (end == s || errno == ERANGE || !isfinite(d) || fabs(d) > 60.0 || n >= nw ||
-                (*end && *end != ',')) {
-                fprintf(stderr, "steersim turn: --angles = '%s' is invalid (allowed: %u comma-separated "
-                        "angles in deg, |angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
-                return 2;
-            }
-            mdeg[n++] = (int32_t)lround(d * 1000.0);
-            s = *end ? end + 1 : end;
+        if (bad) {
+            fprintf(stderr, "steersim turn: --angles = '%s' is invalid (allowed: %u comma-separated "
+                    "angles in deg, |angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
+            return 2;
         }
+        for (; n < (unsigned)got; n++)
+            mdeg[n] = (int32_t)lround(d[n] * 1000.0);
         if (n != nw) {
             fprintf(stderr, "steersim turn: --angles has %u values, the vehicle needs %u (L1..L%u,R1..R%u)\n",
                     n, nw, nw / 2, nw / 2);

@@ -34,6 +34,8 @@
 #include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
 #include "ms_node.h"
+#include "ms_nodecfg.h"
+#include "ms_textfile.h"
 #include "ms_turn.h"
 
 #define PERIOD_MIN_US 1000u       /* 1 kHz */
@@ -101,10 +103,8 @@ static void usage(FILE *f)
 
 static int parse_u64(const char *field, const char *s, uint64_t lo, uint64_t hi, uint64_t *out)
 {
-    char *end;
-    errno = 0;
-    unsigned long long v = strtoull(s, &end, 10);
-    if (errno || end == s || *end || s[0] == '-' || v < lo || v > hi) {
+    uint64_t v = 0;
+    if (ms_text_uint(s, lo, hi, &v) != 0) {   /* decimal digits only */
         fprintf(stderr, "steerd: %s: '%s' is not an integer in [%" PRIu64 ", %" PRIu64 "]\n", field, s, lo, hi);
         return -1;
     }
@@ -193,111 +193,39 @@ static int parse_args(int argc, char **argv, options *o)
     return 0;
 }
 
-/* Node configuration file: key = value lines, '#' comments.  Unknown keys are
- * errors.  *had_angles tells whether it set max_angles_mdeg. */
+/* The node settings file (sim/ms_nodecfg.h, under the file-input policy);
+ * *had_angles tells whether it set max_angles_mdeg. */
 static int load_node_config(const char *path, ms_steer_cfg *cfg, ms_steer_params *par, ms_node_cfg *ncfg,
                             bool *had_angles)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        fprintf(stderr, "steerd: --node-config: cannot open '%s': %s\n", path, strerror(errno));
+    char err[1600];
+    int32_t mdeg[2 * MS_MAX_AXLES];
+    if (ms_nodecfg_load(path, cfg->n_axles, par, ncfg, mdeg, had_angles, err, sizeof err) != 0) {
+        fprintf(stderr, "steerd: --node-config: %s\n", err);
         return -1;
     }
-    char line[1024];
-    int lineno = 0, rc = 0;
-    while (rc == 0 && fgets(line, sizeof line, f)) {
-        lineno++;
-        char *hash = strchr(line, '#');
-        if (hash)
-            *hash = '\0';
-        char *eq = strchr(line, '=');
-        char *p = line;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '\0' || *p == '\n' || *p == '\r')
-            continue;
-        if (!eq) {
-            fprintf(stderr, "steerd: %s:%d: expected 'key = value'\n", path, lineno);
-            rc = -1;
-            break;
-        }
-        *eq = '\0';
-        char *key = p, *val = eq + 1;
-        for (char *e = key + strlen(key); e > key && (e[-1] == ' ' || e[-1] == '\t'); e--)
-            e[-1] = '\0';
-        while (*val == ' ' || *val == '\t')
-            val++;
-        for (char *e = val + strlen(val); e > val && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\n' || e[-1] == '\r'); e--)
-            e[-1] = '\0';
-        char field[1400];  /* path + key: long enough that nothing is cut */
-        snprintf(field, sizeof field, "%.256s:%d: %.1000s", path, lineno, key);
-        uint64_t v;
-        if (!strcmp(key, "max_angles_mdeg")) {
-            int32_t mdeg[2 * MS_MAX_AXLES];
-            unsigned n = 0, want = 2u * cfg->n_axles;
-            char *s = val, *end;
-            while (*s && n < 2u * MS_MAX_AXLES) {
-                errno = 0;
-                long x = strtol(s, &end, 10);
-                if (end == s || errno || x < -90000 || x > 90000) {
-                    fprintf(stderr, "steerd: %s: '%s' is not a list of integers in [-90000, 90000]\n", field, val);
-                    rc = -1;
-                    break;
-                }
-                mdeg[n++] = (int32_t)x;
-                s = end;
-                while (*s == ',' || *s == ' ' || *s == '\t')
-                    s++;
-            }
-            if (rc == 0 && (n != want || *s)) {
-                fprintf(stderr, "steerd: %s: %u values given, %u expected (L1..L%u, R1..R%u)\n", field, n, want,
-                        (unsigned)cfg->n_axles, (unsigned)cfg->n_axles);
-                rc = -1;
-            }
-            if (rc == 0) {
-                ms_config_from_thesis_mdeg(cfg, mdeg);
-                *had_angles = true;
-            }
-        } else if (!strcmp(key, "demand_timeout_us")) {
-            rc = parse_u64(field, val, 1000, 10000000, &v);
-            par->demand_timeout_us = (uint32_t)v;
-        } else if (!strcmp(key, "speed_timeout_us")) {
-            rc = parse_u64(field, val, 1000, 10000000, &v);
-            par->speed_timeout_us = (uint32_t)v;
-        } else if (!strcmp(key, "max_delta")) {
-            rc = parse_u64(field, val, 1, 15, &v);
-            ncfg->max_delta = (uint8_t)v;
-        } else if (!strcmp(key, "heartbeat_period_us")) {
-            rc = parse_u64(field, val, 1000, 10000000, &v);
-            ncfg->heartbeat_period_us = (uint32_t)v;
-        } else {
-            fprintf(stderr, "steerd: %s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, "
-                            "speed_timeout_us, max_delta, heartbeat_period_us)\n", field);
-            rc = -1;
-        }
-    }
-    fclose(f);
-    return rc;
+    if (*had_angles)
+        ms_config_from_thesis_mdeg(cfg, mdeg);
+    return 0;
 }
 
 /* The maximum angles of --angles (deg, thesis signs, as steersim turn) into
  * thesis millidegrees; 0 on success, else -1 after a message. */
 static int parse_angles(const char *angles, unsigned nw, int32_t *mdeg)
 {
-    const char *s = angles;
-    unsigned n = 0;
-    while (*s) {
-        char *end = NULL;
-        errno = 0;
-        double v = strtod(s, &end);
-        if (end == s || errno == ERANGE || !isfinite(v) || fabs(v) > 60.0 || n >= nw || (*end && *end != ',')) {
-            fprintf(stderr, "steerd: --angles = '%s' is invalid (allowed: %u comma-separated angles in deg, "
-                            "|angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
-            return -1;
-        }
-        mdeg[n++] = (int32_t)lround(v * 1000.0);
-        s = *end ? end + 1 : end;
+    double d[2 * MS_MAX_AXLES];
+    const int got = ms_text_numbers(angles, d, (int)nw);   /* decimal, read whole */
+    int bad = got < 0;
+    for (int k = 0; k < got; k++)
+        bad |= fabs(d[k]) > 60.0;
+    if (bad) {
+        fprintf(stderr, "steerd: --angles = '%s' is invalid (allowed: %u comma-separated angles in deg, "
+                        "|angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
+        return -1;
     }
+    unsigned n = 0;
+    for (; n < (unsigned)got; n++)
+        mdeg[n] = (int32_t)lround(d[n] * 1000.0);
     if (n != nw) {
         fprintf(stderr, "steerd: --angles has %u values, the vehicle needs %u (L1..L%u,R1..R%u)\n", n, nw,
                 nw / 2, nw / 2);
@@ -696,8 +624,18 @@ static int open_can(steerd *d)
 int main(int argc, char **argv)
 {
     static steerd d;  /* one instance; static so the loop never touches a fresh stack frame for it */
+    char aerr[600];
+    if (ms_text_args_ok(argc, argv, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "steerd: %s\n", aerr);
+        return 2;
+    }
     if (parse_args(argc, argv, &d.opt) != 0)
         return 2;
+    /* the log's path is checked before the node starts (not at its end) */
+    if (d.opt.log && ms_atomic_check_target(d.opt.log, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "steerd: --log: %s: %s\n", d.opt.log, aerr);
+        return 2;
+    }
 
     ms_steer_cfg cfg = ms_cfg_original;
     ms_steer_params par = ms_steer_params_default;
@@ -735,7 +673,7 @@ int main(int argc, char **argv)
     if (d.opt.log) {
         if (ms_atomic_open(&log_file, d.opt.log) != 0) {
             const int e = errno;
-            fprintf(stderr, "steerd: --log: cannot create a temp file for '%s': %s\n", d.opt.log, strerror(e));
+            fprintf(stderr, "steerd: --log: cannot create a temp file for '%s': %s\n", d.opt.log, ms_atomic_strerror(e));
             return e == ENAMETOOLONG ? 2 : 1;
         }
         d.log = log_file.f;
@@ -777,7 +715,7 @@ int main(int argc, char **argv)
     int rc = 0;
     if (d.log) {
         if (ms_atomic_commit(&log_file) != 0) {
-            fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, strerror(errno));
+            fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, ms_atomic_strerror(errno));
             rc = 1;
         }
         d.log = NULL;

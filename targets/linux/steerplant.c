@@ -36,6 +36,7 @@
 
 #include "linux/ms_hal_linux.h"
 #include "ms_cfgfile.h"
+#include "ms_textfile.h"
 #include "ms_dlc.h"
 #include "ms_e2e.h"
 #include "ms_proto.h"
@@ -468,31 +469,26 @@ static int bad_value(const char *opt, const char *v, const char *allowed)
 
 static bool parse_double(const char *v, double lo, double hi, double *out)
 {
-    char *e;
-    errno = 0;
-    double x = strtod(v, &e);
-    if (e == v || *e != '\0' || errno != 0 || !isfinite(x) || x < lo || x > hi) return false;
+    double x = 0.0;
+    if (ms_text_number(v, &x) != 0 || x < lo || x > hi) return false;   /* decimal only, finite */
     *out = x;
     return true;
 }
 
+/* A comma-separated list of at most max numbers, read whole (sim/ms_textfile). */
 static int parse_list(const char *v, double *out, int max)
 {
-    int n = 0;
-    const char *q = v;
-    while (*q) {
-        char *e;
-        if (n >= max) return -1;
-        out[n++] = strtod(q, &e);
-        if (e == q || (*e != ',' && *e != '\0')) return -1;
-        q = *e == ',' ? e + 1 : e;
-    }
-    return n;
+    return ms_text_numbers(v, out, max);
 }
 
 int main(int argc, char **argv)
 {
     if (argc < 2) { usage(stderr); return 2; }
+    char aerr[600];
+    if (ms_text_args_ok(argc, argv, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "steerplant: %s\n", aerr);
+        return 2;
+    }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { usage(stdout); return 0; }
     const char *cmd = argv[1];
     bool is_turn = !strcmp(cmd, "turn"), is_dlc = !strcmp(cmd, "dlc"), is_slc = !strcmp(cmd, "slc");
@@ -595,9 +591,9 @@ int main(int argc, char **argv)
         } else if (!strcmp(a, "--silence-ms")) {
             if (!parse_double(v, 0, 600000, &p.flt.silence_ms)) return bad_value(a, v, "0..600000");
         } else if (!strcmp(a, "--seed")) {
-            char *e;
-            p.flt.seed = strtoull(v, &e, 10);
-            if (e == v || *e) return bad_value(a, v, "a non-negative integer");
+            uint64_t seed = 0;
+            if (ms_text_uint(v, 0, UINT64_MAX, &seed) != 0) return bad_value(a, v, "a non-negative integer");
+            p.flt.seed = seed;
         } else {
             fprintf(stderr, "steerplant: unknown option '%s' (see --help)\n", a);
             return 2;

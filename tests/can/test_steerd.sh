@@ -88,7 +88,7 @@ printf 'max_angles_mdeg = -27000,-13700,13700,27000\n' > "$tmp/bad3.cfg"
 usage_case node_config_count "4 values given, 8 expected" --can mem --node-config "$tmp/bad3.cfg"
 printf 'max_angles_mdeg = -85000,-13700,13700,27000, -23000,-8390,8390,23000\n' > "$tmp/bad4.cfg"
 usage_case node_config_mech "axle\[0\].max_inner_rad: .*85.000 deg" --can mem --node-config "$tmp/bad4.cfg"
-usage_case node_config_missing "--node-config: cannot open '$tmp/nosuch.cfg'" --can mem --node-config "$tmp/nosuch.cfg"
+usage_case node_config_missing "--node-config: $tmp/nosuch.cfg: cannot open" --can mem --node-config "$tmp/nosuch.cfg"
 
 # Steering-configuration files (--config: the multisteer-maxangles file that
 # steeropt writes as best.cfg and steersim/steerplant read).  The stimulus of

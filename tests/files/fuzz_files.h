@@ -44,5 +44,6 @@ int ms_fuzz_veh(const uint8_t *data, size_t size);
 int ms_fuzz_tir(const uint8_t *data, size_t size);
 int ms_fuzz_cfg(const uint8_t *data, size_t size);
 int ms_fuzz_ckpt(const uint8_t *data, size_t size);
+int ms_fuzz_nodecfg(const uint8_t *data, size_t size);
 
 #endif

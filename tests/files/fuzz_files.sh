@@ -1,5 +1,5 @@
 #!/bin/bash
-# Fuzz every file reader (tests/files/fuzz_{veh,tir,cfg,ckpt}.c) with clang's
+# Fuzz every file reader (tests/files/fuzz_{veh,tir,cfg,ckpt,nodecfg}.c) with clang's
 # libFuzzer + ASan + UBSan for a bounded time each, starting from the committed
 # corpus (tests/files/corpus/<reader>/).  New inputs go to a temporary
 # directory, never into the repository.
@@ -10,7 +10,7 @@
 set -u
 secs=${MS_FUZZ_FILES_SECONDS:-6}
 CLANG=${CLANG:-clang}
-readers=${MS_FUZZ_FILES_READERS:-"veh tir cfg ckpt"}
+readers=${MS_FUZZ_FILES_READERS:-"veh tir cfg ckpt nodecfg"}
 out=build/fuzz
 mkdir -p "$out"
 tmp=$(mktemp -d) || exit 2
@@ -25,7 +25,9 @@ fi
 
 # The readers and what they use, compiled once with the fuzzer's instrumentation.
 lib="sim/ms_textfile.c sim/ms_vehfile.c sim/ms_tirfile.c sim/ms_cfgfile.c sim/ms_ckpt.c sim/ms_ga.c sim/ms_rng.c
-     sim/ms_atomic_file.c core/model/ms_vehicle.c core/model/ms_tire.c core/model/ms_vehicle_ref.c"
+     sim/ms_atomic_file.c sim/ms_nodecfg.c core/model/ms_vehicle.c core/model/ms_tire.c core/model/ms_vehicle_ref.c
+     core/steer/ms_steer.c core/steer/ms_config.c core/steer/ms_fixed.c core/can/ms_node.c core/can/ms_e2e.c
+     core/can/ms_proto.c"
 CF="-std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -Wall -Werror -Icore/steer -Icore/can -Icore/model -Ihal -Isim -Itests -Itests/files"
 objs=""
