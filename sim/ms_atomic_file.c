@@ -9,9 +9,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* What a non-regular target is, for the message. */
-static const char *kind_of(mode_t m)
+const char *ms_file_kind(unsigned mode)
 {
+    const mode_t m = (mode_t)mode;
     if (S_ISLNK(m))
         return "a symbolic link";
     if (S_ISDIR(m))
@@ -24,7 +24,7 @@ static const char *kind_of(mode_t m)
         return "a block device";
     if (S_ISSOCK(m))
         return "a socket";
-    return "not a regular file";
+    return S_ISREG(m) ? "a regular file" : "not a regular file";
 }
 
 /* 0 when the target is absent or a regular file (lstat: links are not followed). */
@@ -55,7 +55,7 @@ int ms_atomic_check_target(const char *path, char *why, size_t len)
         if (why && len) {
             if (e == MS_ATOMIC_E_NOT_REGULAR)
                 snprintf(why, len, "exists and is %s: not replaced (allowed: a new path or a regular file)",
-                         kind_of(m));
+                         ms_file_kind(m));
             else
                 snprintf(why, len, "%s", strerror(e));
         }

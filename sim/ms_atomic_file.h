@@ -57,6 +57,10 @@ int ms_atomic_commit(ms_atomic_file *af);
 /* Close and remove the temp file; the target is untouched.  Safe to call twice. */
 void ms_atomic_abort(ms_atomic_file *af);
 
+/* What a file of this st_mode is, for messages: "a symbolic link", "a
+ * directory", "a FIFO", "a character device", ... (mode from lstat or stat). */
+const char *ms_file_kind(unsigned mode);
+
 /* The message for an errno of the functions above: strerror(e), except
  * MS_ATOMIC_E_NOT_REGULAR, which reads "exists and is not a regular file ...". */
 const char *ms_atomic_strerror(int e);

@@ -466,16 +466,6 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
     return 0;
 }
 
-/* Same order as ms_ga's ranking (feasibility first, then fitness). */
-static int cmp_eval(const ms_ga_eval *a, const ms_ga_eval *b)
-{
-    if (a->violation != b->violation)
-        return a->violation < b->violation ? -1 : 1;
-    if (a->fitness != b->fitness)
-        return a->fitness > b->fitness ? -1 : 1;
-    return 0;
-}
-
 static int same_bits(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err, size_t err_len)
@@ -571,7 +561,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
     }
     /* the population is ranked, and the last generation's statistics are its own */
     for (uint32_t i = 1; i < P; i++)
-        if (cmp_eval(&ga->res[i - 1], &ga->res[i]) > 0) {
+        if (ms_ga_eval_cmp(&ga->res[i - 1], &ga->res[i]) > 0) {
             errf(err, err_len, "%s: individuals %u and %u are not in rank order", name, i - 1, i);
             return -1;
         }
@@ -593,12 +583,12 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
     for (uint32_t g = 1; elite && g <= h.generation; g++) {
         const ms_ga_eval a = {ga->hist[g - 1].best, ga->hist[g - 1].best_violation};
         const ms_ga_eval b = {ga->hist[g].best, ga->hist[g].best_violation};
-        if (cmp_eval(&b, &a) > 0) {
+        if (ms_ga_eval_cmp(&b, &a) > 0) {
             errf(err, err_len, "%s: the best of generation %u is worse than that of %u (elitism)", name, g, g - 1);
             return -1;
         }
     }
-    const int c = cmp_eval(&ga->best_ever, &ga->res[0]);
+    const int c = ms_ga_eval_cmp(&ga->best_ever, &ga->res[0]);
     if (elite ? c != 0 : c > 0) {
         errf(err, err_len, "%s: best_ever does not match the population", name);
         return -1;

@@ -124,7 +124,7 @@ double ms_ga_uniform_grid(const ms_ga_problem *p, uint32_t k, ms_rng *rng, doubl
 }
 
 /* <0: a ranks before b; 0: equal key (then the slot decides). */
-static int cmp_eval(const ms_ga_eval *a, const ms_ga_eval *b)
+int ms_ga_eval_cmp(const ms_ga_eval *a, const ms_ga_eval *b)
 {
     if (a->violation != b->violation)
         return a->violation < b->violation ? -1 : 1;
@@ -280,7 +280,7 @@ static void rank_next(ms_ga *ga)
     for (uint32_t i = 1; i < P; i++) {
         const uint32_t v = ga->order[i];
         uint32_t j = i;
-        while (j > 0 && cmp_eval(&ga->next_res[v], &ga->next_res[ga->order[j - 1]]) < 0) {
+        while (j > 0 && ms_ga_eval_cmp(&ga->next_res[v], &ga->next_res[ga->order[j - 1]]) < 0) {
             ga->order[j] = ga->order[j - 1];
             j--;
         }
@@ -707,7 +707,7 @@ ms_ga_status ms_ga_step(ms_ga *ga, ms_ga_termination *term)
     rank_next(ga);
     ga->generation++;
     /* Against the best ever, so that without elitism a lost best is not "new". */
-    if (cmp_eval(&ga->res[0], &ga->best_ever) < 0) {
+    if (ms_ga_eval_cmp(&ga->res[0], &ga->best_ever) < 0) {
         ga->best_ever = ga->res[0];
         ga->last_improvement = ga->generation;
     }

@@ -196,6 +196,10 @@ ms_ga_status ms_ga_step(ms_ga *ga, ms_ga_termination *term);
 /* Recompute the termination reason from the current state (e.g. after a resume). */
 ms_ga_termination ms_ga_check_termination(const ms_ga *ga);
 
+/* The ranking order: < 0 when a ranks before b (feasible first, then by
+ * violation, then higher fitness), 0 when equal, > 0 after. */
+int ms_ga_eval_cmp(const ms_ga_eval *a, const ms_ga_eval *b);
+
 /* Genes of the individual at rank `slot` (0 = best). */
 static inline const double *ms_ga_genes(const ms_ga *ga, uint32_t slot)
 {

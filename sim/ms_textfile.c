@@ -1,6 +1,8 @@
 /* ms_textfile.c - see ms_textfile.h. */
 #include "ms_textfile.h"
 
+#include "ms_atomic_file.h"   /* ms_file_kind */
+
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -10,22 +12,6 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-/* What a path that is not a regular file is, for the message. */
-static const char *kind_of(mode_t m)
-{
-    if (S_ISDIR(m))
-        return "a directory";
-    if (S_ISFIFO(m))
-        return "a FIFO";
-    if (S_ISCHR(m))
-        return "a character device";
-    if (S_ISBLK(m))
-        return "a block device";
-    if (S_ISSOCK(m))
-        return "a socket";
-    return "not a regular file";
-}
 
 char *ms_read_text_file(const char *path, char *err, size_t errlen)
 {
@@ -44,7 +30,7 @@ char *ms_read_text_file_max(const char *path, size_t max_bytes, char *err, size_
         return NULL;
     }
     if (!S_ISREG(st.st_mode)) {
-        snprintf(err, errlen, "%s: %s, not a regular file (allowed: a regular file)", vis, kind_of(st.st_mode));
+        snprintf(err, errlen, "%s: %s, not a regular file (allowed: a regular file)", vis, ms_file_kind(st.st_mode));
         return NULL;
     }
     /* O_NONBLOCK: should the path be swapped for a FIFO after the stat, the open
@@ -55,7 +41,7 @@ char *ms_read_text_file_max(const char *path, size_t max_bytes, char *err, size_
         return NULL;
     }
     if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        snprintf(err, errlen, "%s: %s, not a regular file (allowed: a regular file)", vis, kind_of(st.st_mode));
+        snprintf(err, errlen, "%s: %s, not a regular file (allowed: a regular file)", vis, ms_file_kind(st.st_mode));
         close(fd);
         return NULL;
     }

@@ -3,7 +3,7 @@
 TESTS += $(BUILD)/tests/test_atomic_file $(BUILD)/tests/test_textfile
 $(BUILD)/tests/test_atomic_file: $(call obj,tests/files/test_atomic_file.c sim/ms_atomic_file.c)
 	$(LINK)
-$(BUILD)/tests/test_textfile: $(call obj,tests/files/test_textfile.c sim/ms_textfile.c)
+$(BUILD)/tests/test_textfile: $(call obj,tests/files/test_textfile.c sim/ms_textfile.c sim/ms_atomic_file.c)
 	$(LINK)
 
 # The file-reader fuzz targets (one per reader): replayed on the committed
