@@ -170,6 +170,9 @@ sed 's/^mass_kg = 24500/mass_kg = 0x5fb4/' data/ref8x8.veh > "$T/hex.veh"
 $SS turn --vehicle "$T/hex.veh" $short_turn > "$T/out" 2> "$T/err"; rc=$?
 if [ $rc -eq 2 ] && grep -q "mass_kg = '0x5fb4' is not a number" "$T/err"; then pass hex_in_vehicle_file_refused
 else fail hex_in_vehicle_file_refused "exit $rc: $(errof "$T/err")"; fi
+$SO turn --bias 0x1p-1 --pop 4 --max-gen 1 --early-stop --threads 1 --quiet --out "$T/hexb" > "$T/out" 2> "$T/err"; rc=$?
+if [ $rc -eq 2 ] && grep -q "bias = '0x1p-1'" "$T/err" && ! grep -q '^bias=' "$T/out"; then pass hex_float_steeropt_refused
+else fail hex_float_steeropt_refused "exit $rc: $(grep '^bias=' "$T/out") $(errof "$T/err")"; fi
 $SD --can mem --cycles 1 --period-us 0x2710 > "$T/out" 2> "$T/err"; rc=$?
 if [ $rc -eq 2 ]; then pass hex_steerd_option_refused; else fail hex_steerd_option_refused "exit $rc"; fi
 
