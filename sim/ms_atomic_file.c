@@ -229,3 +229,13 @@ int ms_atomic_clean_stale(const char *dir)
     closedir(d);
     return removed;
 }
+
+FILE *ms_atomic_begin(ms_atomic_file *af, const char *path, int args_ok)
+{
+    af->f = NULL;
+    if (!args_ok) {
+        errno = EINVAL;
+        return NULL;
+    }
+    return ms_atomic_open(af, path) == 0 ? af->f : NULL;
+}

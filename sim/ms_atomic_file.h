@@ -49,6 +49,10 @@ int ms_atomic_check_target(const char *path, char *why, size_t len);
  * MS_ATOMIC_E_NOT_REGULAR when the target is refused). */
 int ms_atomic_open(ms_atomic_file *af, const char *path);
 
+/* A writer's start: args_ok false (the caller's arguments are invalid) sets
+ * errno EINVAL and returns NULL; else ms_atomic_open and af->f, or NULL with errno. */
+FILE *ms_atomic_begin(ms_atomic_file *af, const char *path, int args_ok);
+
 /* Flush, fsync, close and rename onto the target; 0, or -1 with errno (also
  * when a write to af->f failed earlier, or the target became something other
  * than a regular file), temp file removed. */

@@ -126,17 +126,6 @@ int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
 
 /* ---- reader --------------------------------------------------------------- */
 
-static void errf(char *err, size_t len, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void errf(char *err, size_t len, const char *fmt, ...)
-{
-    if (!err || len == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-}
-
 static int parse_u64(const char *s, uint64_t *v) { return ms_text_uint(s, 0, UINT64_MAX, v); }
 
 static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *v)
@@ -251,7 +240,7 @@ static int verify(const char *text, const char *name, const char **body_end, cha
     const size_t l1 = nl ? (size_t)(nl - text) : strlen(text);
     const size_t lm = strlen(MAGIC);
     if (l1 <= lm + 1 || strncmp(text, MAGIC " ", lm + 1)) {
-        errf(err, err_len, "%s:1: not a multisteer GA checkpoint", name);
+        ms_text_errf(err, err_len, "%s:1: not a multisteer GA checkpoint", name);
         return -1;
     }
     char ver[16], vis[64];
@@ -259,13 +248,13 @@ static int verify(const char *text, const char *name, const char **body_end, cha
     if (lv > 0 && text[lm + lv] == '\r')
         lv--;   /* a CR LF line end */
     if (lv >= sizeof ver || lv == 0) {
-        errf(err, err_len, "%s:1: not a multisteer GA checkpoint (bad version field)", name);
+        ms_text_errf(err, err_len, "%s:1: not a multisteer GA checkpoint (bad version field)", name);
         return -1;
     }
     memcpy(ver, text + lm + 1, lv);
     ver[lv] = '\0';
     if (strcmp(ver, "2")) {
-        errf(err, err_len, "%s:1: checkpoint version %s (this program reads version %d%s)", name,
+        ms_text_errf(err, err_len, "%s:1: checkpoint version %s (this program reads version %d%s)", name,
              ms_text_visible(ver, vis, sizeof vis),
              MS_CKPT_VERSION,
              !strcmp(ver, "1") ? "; version 1 has no checksum: resume it with the multisteer that wrote it, "
@@ -274,7 +263,7 @@ static int verify(const char *text, const char *name, const char **body_end, cha
     }
     const size_t n = strlen(text);
     if (n == 0 || text[n - 1] != '\n') {
-        errf(err, err_len, "%s: truncated (the last line has no line end)", name);
+        ms_text_errf(err, err_len, "%s: truncated (the last line has no line end)", name);
         return -1;
     }
     const char *last = text + n - 1;
@@ -290,12 +279,12 @@ static int verify(const char *text, const char *name, const char **body_end, cha
             stored = (stored << 4) | (uint64_t)d;
     }
     if (!ok) {
-        errf(err, err_len, "%s: truncated or damaged (the last line is not 'end <16 hex digits>')", name);
+        ms_text_errf(err, err_len, "%s: truncated or damaged (the last line is not 'end <16 hex digits>')", name);
         return -1;
     }
     const uint64_t h = fnv1a(FNV_START, text, (size_t)(last - text));
     if (h != stored) {
-        errf(err, err_len,
+        ms_text_errf(err, err_len,
              "%s: checksum mismatch (stored %016" PRIx64 ", computed %016" PRIx64 "): the file was damaged or "
              "edited; not used",
              name, stored, h);
@@ -321,7 +310,7 @@ static int next_body_line(body_iter *it, const char *name, char *err, size_t err
     const size_t len = nl ? (size_t)(nl - it->pos) : (size_t)(it->end - it->pos);
     it->lineno++;
     if (len >= sizeof it->line) {
-        errf(err, err_len, "%s:%d: line longer than %zu characters", name, it->lineno, sizeof it->line - 1);
+        ms_text_errf(err, err_len, "%s:%d: line longer than %zu characters", name, it->lineno, sizeof it->line - 1);
         return -1;
     }
     memcpy(it->line, it->pos, len);
@@ -368,13 +357,13 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
         if (nw == 0)
             continue;
         if (nw < 0 && !raw_value) {
-            errf(err, err_len, "%s:%d: too many fields", name, it.lineno);
+            ms_text_errf(err, err_len, "%s:%d: too many fields", name, it.lineno);
             return -1;
         }
         const char *k = w[0];
         const int r = record_of(k);
         if (r >= 0 && seen[r]) {
-            errf(err, err_len, "%s:%d: record '%s' given twice", name, it.lineno, k);
+            ms_text_errf(err, err_len, "%s:%d: record '%s' given twice", name, it.lineno, k);
             return -1;
         }
         if (r >= 0)
@@ -435,7 +424,7 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
                 }
                 for (uint32_t i = 0; i < h->n_extra; i++)
                     if (!strcmp(h->extra[i].key, w[1])) {
-                        errf(err, err_len, "%s:%d: extra '%s' given twice", name, it.lineno, w[1]);
+                        ms_text_errf(err, err_len, "%s:%d: extra '%s' given twice", name, it.lineno, w[1]);
                         return -1;
                     }
                 ms_ckpt_kv *kv = &h->extra[h->n_extra++];
@@ -446,7 +435,7 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
             }
         }
         if (bad) {
-            errf(err, err_len, "%s:%d: bad record '%s' (wrong value or field count)", name, it.lineno, k);
+            ms_text_errf(err, err_len, "%s:%d: bad record '%s' (wrong value or field count)", name, it.lineno, k);
             return -1;
         }
     }
@@ -454,11 +443,11 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
         return -1;
     for (int r = 0; r < R_COUNT; r++)
         if (!seen[r]) {
-            errf(err, err_len, "%s: record '%s' missing", name, record_name[r]);
+            ms_text_errf(err, err_len, "%s: record '%s' missing", name, record_name[r]);
             return -1;
         }
     if (s->n_elite >= s->pop / 2u || s->mutation_rate > h->n_genes || h->generation > s->max_gen) {
-        errf(err, err_len, "%s: inconsistent header (pop %u, n_elite %u, n_genes %u, mutation_rate %u, "
+        ms_text_errf(err, err_len, "%s: inconsistent header (pop %u, n_elite %u, n_genes %u, mutation_rate %u, "
                            "generation %u, max_gen %u)",
              name, s->pop, s->n_elite, h->n_genes, s->mutation_rate, h->generation, s->max_gen);
         return -1;
@@ -479,7 +468,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
         h.set.selection != gs->selection || h.set.pairing != gs->pairing || h.set.mating != gs->mating ||
         h.set.mutation != gs->mutation || h.set.mutation_rate != gs->mutation_rate ||
         h.generation > gs->max_gen || gs->max_gen < h.set.max_gen) {
-        errf(err, err_len, "%s: checkpoint does not match the run (n_genes/pop/operators/seed/max_gen)", name);
+        ms_text_errf(err, err_len, "%s: checkpoint does not match the run (n_genes/pop/operators/seed/max_gen)", name);
         return -1;
     }
     const char *end;
@@ -538,7 +527,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
                     /* inside the bounds and on the grid: exactly what the GA itself produces */
                     bad = parse_hex(w[4 + j], 0, 0, &x[j]) || ms_ga_snap(&ga->prob, j, x[j]) != x[j];
                     if (bad) {
-                        errf(err, err_len, "%s:%d: individual %u gene %u = %s is outside the problem's "
+                        ms_text_errf(err, err_len, "%s:%d: individual %u gene %u = %s is outside the problem's "
                                            "bounds [%g, %g] or off its grid",
                              name, it.lineno, slot, j, w[4 + j], ga->prob.lo[j], ga->prob.hi[j]);
                         return -1;
@@ -548,21 +537,21 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
             }
         }
         if (bad) {
-            errf(err, err_len, "%s:%d: bad record '%s' (value out of range or inconsistent)", name, it.lineno, k);
+            ms_text_errf(err, err_len, "%s:%d: bad record '%s' (value out of range or inconsistent)", name, it.lineno, k);
             return -1;
         }
     }
     if (got < 0)
         return -1;
     if (have != 15u || n_ind != P || n_hist != h.generation + 1u) {
-        errf(err, err_len, "%s: incomplete state (%u of %u individuals, %u of %u generations)", name, n_ind, P,
+        ms_text_errf(err, err_len, "%s: incomplete state (%u of %u individuals, %u of %u generations)", name, n_ind, P,
              n_hist, h.generation + 1u);
         return -1;
     }
     /* the population is ranked, and the last generation's statistics are its own */
     for (uint32_t i = 1; i < P; i++)
         if (ms_ga_eval_cmp(&ga->res[i - 1], &ga->res[i]) > 0) {
-            errf(err, err_len, "%s: individuals %u and %u are not in rank order", name, i - 1, i);
+            ms_text_errf(err, err_len, "%s: individuals %u and %u are not in rank order", name, i - 1, i);
             return -1;
         }
     double sum = 0.0;
@@ -575,7 +564,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
     const ms_ga_gen_stats *last = &ga->hist[h.generation];
     if (!same_bits(last->best, ga->res[0].fitness) || !same_bits(last->best_violation, ga->res[0].violation) ||
         !same_bits(last->average, cnt ? sum / (double)cnt : -INFINITY)) {
-        errf(err, err_len, "%s: the statistics of generation %u do not match its population", name, h.generation);
+        ms_text_errf(err, err_len, "%s: the statistics of generation %u do not match its population", name, h.generation);
         return -1;
     }
     /* with elitism the best never gets worse, and the best ever is the best */
@@ -584,13 +573,13 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
         const ms_ga_eval a = {ga->hist[g - 1].best, ga->hist[g - 1].best_violation};
         const ms_ga_eval b = {ga->hist[g].best, ga->hist[g].best_violation};
         if (ms_ga_eval_cmp(&b, &a) > 0) {
-            errf(err, err_len, "%s: the best of generation %u is worse than that of %u (elitism)", name, g, g - 1);
+            ms_text_errf(err, err_len, "%s: the best of generation %u is worse than that of %u (elitism)", name, g, g - 1);
             return -1;
         }
     }
     const int c = ms_ga_eval_cmp(&ga->best_ever, &ga->res[0]);
     if (elite ? c != 0 : c > 0) {
-        errf(err, err_len, "%s: best_ever does not match the population", name);
+        ms_text_errf(err, err_len, "%s: best_ever does not match the population", name);
         return -1;
     }
     ga->started = true;
@@ -645,7 +634,7 @@ int ms_ckpt_extra_number(const ms_ckpt_header *h, const char *key, double lo, do
         return 1;
     double x;
     if (ms_text_number(s, &x) || !(x >= lo && x <= hi)) {
-        errf(err, err_len, "checkpoint extra %s = '%s' (allowed: a number in %g .. %g)", key, s, lo, hi);
+        ms_text_errf(err, err_len, "checkpoint extra %s = '%s' (allowed: a number in %g .. %g)", key, s, lo, hi);
         return -1;
     }
     *v = x;
@@ -659,7 +648,7 @@ int ms_ckpt_extra_uint(const ms_ckpt_header *h, const char *key, uint64_t lo, ui
     if (!s)
         return 1;
     if (ms_text_uint(s, lo, hi, v)) {
-        errf(err, err_len, "checkpoint extra %s = '%s' (allowed: an integer in %" PRIu64 " .. %" PRIu64 ")", key, s,
+        ms_text_errf(err, err_len, "checkpoint extra %s = '%s' (allowed: an integer in %" PRIu64 " .. %" PRIu64 ")", key, s,
              lo, hi);
         return -1;
     }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_steercfg.h"
 #include "ms_textfile.h"
 
 static const char *const keys[] = {"max_angles_mdeg", "demand_timeout_us", "speed_timeout_us", "max_delta",
@@ -20,29 +21,6 @@ static int parse_range(const char *field, const char *s, uint64_t lo, uint64_t h
         snprintf(err, errlen, "%s: '%s' is not an integer in [%" PRIu64 ", %" PRIu64 "]", field, s, lo, hi);
         return -1;
     }
-    return 0;
-}
-
-/* "L1,..,Rn" millidegrees: exactly 2 n_axles decimal integers in [-90000, 90000]. */
-static int parse_mdeg(const char *field, const char *s, unsigned n_axles, int32_t *mdeg, char *err, size_t errlen)
-{
-    double v[2 * MS_MAX_AXLES + 1];
-    const unsigned want = 2u * n_axles;
-    const int n = ms_text_numbers(s, v, 2 * MS_MAX_AXLES + 1);
-    int ok = n >= 0;
-    for (int k = 0; ok && k < n; k++)
-        ok = v[k] >= -90000.0 && v[k] <= 90000.0 && v[k] == (double)(int32_t)v[k];   /* range first: no UB */
-    if (!ok) {
-        snprintf(err, errlen, "%s: '%s' is not a list of integers in [-90000, 90000]", field, s);
-        return -1;
-    }
-    if (n != (int)want) {
-        snprintf(err, errlen, "%s: %d values given, %u expected (L1..L%u, R1..R%u)", field, n, want, n_axles,
-                 n_axles);
-        return -1;
-    }
-    for (unsigned k = 0; k < want; k++)
-        mdeg[k] = (int32_t)v[k];
     return 0;
 }
 
@@ -95,8 +73,11 @@ int ms_nodecfg_parse(const char *text, const char *name, unsigned n_axles, ms_st
         uint64_t v = 0;
         switch (k) {
         case 0:
-            if (parse_mdeg(field, val, n_axles, m, err, errlen))
-                return -1;
+            {
+                char why[600];
+                if (ms_steercfg_parse_mdeg(val, n_axles, m, why, sizeof why) != 0)   /* the one angle policy */
+                    return ms_text_errf(err, errlen, "%s: %s", field, why);
+            }
             angles = true;
             break;
         case 1:

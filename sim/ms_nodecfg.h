@@ -8,7 +8,7 @@
  *     speed_timeout_us = 50000       # 1000..10000000
  *     max_delta = 2                  # E2E: largest accepted counter step, 1..15
  *     heartbeat_period_us = 100000   # 1000..10000000
- *     max_angles_mdeg = L1,..,Ln,R1,..,Rn   # thesis signs, integers in [-90000, 90000]
+ *     max_angles_mdeg = L1,..,Ln,R1,..,Rn   # thesis signs, mdeg (sim/ms_steercfg.h policy)
  *
  * Every key is optional and at most once; a key given overrides the value
  * passed in.  Unknown keys are errors.  Integers are decimal digits only.

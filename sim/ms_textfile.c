@@ -4,6 +4,7 @@
 #include "ms_atomic_file.h"   /* ms_file_kind */
 
 #include <ctype.h>
+#include <stdarg.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -403,4 +404,15 @@ int ms_text_keys_add(ms_text_keys *k, const char *section, const char *key, unsi
     s->line = line;
     k->n++;
     return 0;
+}
+
+int ms_text_errf(char *err, size_t len, const char *fmt, ...)
+{
+    if (err && len) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, len, fmt, ap);
+        va_end(ap);
+    }
+    return -1;
 }

@@ -36,6 +36,7 @@
 #include <stdint.h>
 
 #include "ms_config.h"
+#include "ms_pose.h"
 #include "ms_real.h"
 #include "ms_tire.h"
 
@@ -154,8 +155,8 @@ typedef struct {
     ms_real lon_coef[MS_MAX_AXLES];        /* axle load change per N m of pitch moment */
     ms_real lat_coef[MS_MAX_AXLES];        /* sprung-mass lateral share * h_rc / track */
     /* state */
-    ms_real t, x, y, psi, u, v, r, phi, phid, speed_int;
-    ms_real ct, cx, cy, cpsi;              /* Kahan compensation of t, x, y, psi */
+    ms_pose pose;                          /* time, CoG position, heading */
+    ms_real u, v, r, phi, phid, speed_int;
     ms_real omega[MS_MAX_WHEELS];
     ms_real alpha_rel[MS_MAX_WHEELS];
     ms_real delta_last[MS_MAX_WHEELS], cd[MS_MAX_WHEELS], sd[MS_MAX_WHEELS];  /* cos/sin cache */
@@ -187,7 +188,7 @@ void ms_vehicle_out_markers(const ms_vehicle_params *p, ms_real cpsi, ms_real sp
 /* Static vertical load of wheel i (N) as the model distributes it at rest. */
 ms_real ms_vehicle_static_fz(const ms_vehicle *v, unsigned wheel);
 
-/* The built-in reference 8x8 (core/ms_vehicle_ref.c; documented in docs/model.md). */
+/* The built-in reference 8x8 (core/model/ms_vehicle_ref.c; documented in docs/model.md). */
 extern const ms_vehicle_params ms_vehicle_ref8x8;
 
 /* Human-readable, static name of a status. */

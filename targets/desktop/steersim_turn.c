@@ -4,24 +4,25 @@
  * full lock over the ramp) on the nonlinear or the bicycle model and prints
  * the turn's figures as key=value lines and a table.
  */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
+#include "ms_cli.h"
 #include "ms_plots.h"
 #include "ms_report.h"
-#include "ms_textfile.h"
+#include "ms_steercfg.h"
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
+#include "ms_atomic_file.h"
 #include "steersim.h"
 
-static void turn_usage(FILE *f)
+static void turn_help(FILE *f, const void *ctx)
 {
+    (void)ctx;
     fprintf(f,
             "usage: steersim turn [options]\n"
             "Low-speed steady turn (METHOD.md section 3) on the built-in reference 8x8\n"
@@ -56,95 +57,45 @@ static void turn_usage(FILE *f)
             MS_TURN_DEFAULT_DT_S);
 }
 
-static int parse_num(const char *opt, const char *s, double lo, double hi, double *out)
-{
-    double v = 0.0;
-    if (ms_text_number(s, &v) != 0 || v < lo || v > hi) {   /* decimal only, finite */
-        fprintf(stderr, "steersim turn: %s = '%s' is invalid (allowed: a number in %g..%g)\n", opt, s, lo, hi);
-        return -1;
-    }
-    *out = v;
-    return 0;
-}
-
 int steersim_turn_main(int argc, char **argv)
 {
     ms_turn_opts o;
     ms_turn_opts_default(&o);
     ms_vehicle_params vp = ms_vehicle_ref8x8;
     const char *angles = NULL, *config = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL, *svg = NULL;
-    double csv_interval = 0.05, v;
-    int allow_unsteady = 0;
+    double csv_interval = 0.05, speed_kmh = 0.0, period_ms = 0.0;
+    int allow_unsteady = 0, early = 0, model = 0, speed_given = 0, period_given = 0;
     char err[1024];
 
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            turn_usage(stdout);
-            return 0;
-        }
-        if (!strcmp(a, "--allow-unsteady")) {
-            allow_unsteady = 1;
-            continue;
-        }
-        if (!strcmp(a, "--early-stop")) {
-            o.early_stop = true;
-            continue;
-        }
-        if (i + 1 >= argc) {
-            fprintf(stderr, "steersim turn: unknown option or missing value: '%s' (see --help)\n", a);
-            return 2;
-        }
-        const char *val = argv[++i];
-        if (!strcmp(a, "--angles")) {
-            angles = val;
-        } else if (!strcmp(a, "--config")) {
-            config = val;
-        } else if (!strcmp(a, "--speed")) {
-            if (parse_num(a, val, 1.8, 162.0, &v))
-                return 2;
-            o.speed_mps = v / 3.6;
-        } else if (!strcmp(a, "--model")) {
-            if (!strcmp(val, "nonlinear"))
-                o.model = MS_MODEL_NONLINEAR;
-            else if (!strcmp(val, "bicycle"))
-                o.model = MS_MODEL_BICYCLE;
-            else {
-                fprintf(stderr, "steersim turn: --model = '%s' is invalid (allowed: nonlinear, bicycle)\n", val);
-                return 2;
-            }
-        } else if (!strcmp(a, "--vehicle")) {
-            vehfile = val;
-        } else if (!strcmp(a, "--tire")) {
-            tirfile = val;
-        } else if (!strcmp(a, "--duration")) {
-            if (parse_num(a, val, 1.0, 3600.0, &o.duration_s))
-                return 2;
-        } else if (!strcmp(a, "--window")) {
-            if (parse_num(a, val, 0.0, 3600.0, &o.window_start_s))
-                return 2;
-        } else if (!strcmp(a, "--ramp")) {
-            if (parse_num(a, val, 0.0, 3600.0, &o.ramp_s))
-                return 2;
-        } else if (!strcmp(a, "--dt")) {
-            if (parse_num(a, val, 1e-5, 0.02, &o.dt_s))
-                return 2;
-        } else if (!strcmp(a, "--steer-period-ms")) {
-            if (parse_num(a, val, 0.001, 1000.0, &v))
-                return 2;
-            o.steer_period_us = (uint32_t)lround(v * 1000.0);
-        } else if (!strcmp(a, "--csv")) {
-            csv = val;
-        } else if (!strcmp(a, "--svg")) {
-            svg = val;
-        } else if (!strcmp(a, "--csv-interval")) {
-            if (parse_num(a, val, 0.0, 3600.0, &csv_interval))
-                return 2;
-        } else {
-            fprintf(stderr, "steersim turn: unknown option '%s' (see --help)\n", a);
-            return 2;
-        }
-    }
+    const ms_opt opts[] = {
+        { .name = "--angles", .kind = MS_OPT_STRING, .dst = &angles },
+        { .name = "--config", .kind = MS_OPT_STRING, .dst = &config },
+        { .name = "--speed", .kind = MS_OPT_DOUBLE, .dst = &speed_kmh, .lo = 1.8, .hi = 162.0, .given = &speed_given },
+        { .name = "--model", .kind = MS_OPT_CHOICE, .dst = &model, .allowed = "nonlinear, bicycle" },
+        { .name = "--vehicle", .kind = MS_OPT_STRING, .dst = &vehfile },
+        { .name = "--tire", .kind = MS_OPT_STRING, .dst = &tirfile },
+        { .name = "--duration", .kind = MS_OPT_DOUBLE, .dst = &o.duration_s, .lo = 1.0, .hi = 3600.0 },
+        { .name = "--window", .kind = MS_OPT_DOUBLE, .dst = &o.window_start_s, .lo = 0.0, .hi = 3600.0 },
+        { .name = "--ramp", .kind = MS_OPT_DOUBLE, .dst = &o.ramp_s, .lo = 0.0, .hi = 3600.0 },
+        { .name = "--dt", .kind = MS_OPT_DOUBLE, .dst = &o.dt_s, .lo = 1e-5, .hi = 0.02 },
+        { .name = "--steer-period-ms", .kind = MS_OPT_DOUBLE, .dst = &period_ms, .lo = 0.001, .hi = 1000.0,
+          .given = &period_given },
+        { .name = "--csv", .kind = MS_OPT_STRING, .dst = &csv },
+        { .name = "--svg", .kind = MS_OPT_STRING, .dst = &svg },
+        { .name = "--csv-interval", .kind = MS_OPT_DOUBLE, .dst = &csv_interval, .lo = 0.0, .hi = 3600.0 },
+        { .name = "--allow-unsteady", .kind = MS_OPT_FLAG, .dst = &allow_unsteady },
+        { .name = "--early-stop", .kind = MS_OPT_FLAG, .dst = &early },
+    };
+    const int pr = ms_cli_parse("steersim turn", argc, argv, 1, opts, sizeof opts / sizeof opts[0], turn_help, NULL,
+                                NULL);
+    if (pr)
+        return pr == MS_CLI_HELP ? 0 : pr;
+    if (speed_given)
+        o.speed_mps = speed_kmh / 3.6;
+    if (period_given)
+        o.steer_period_us = (uint32_t)lround(period_ms * 1000.0);
+    o.model = model ? MS_MODEL_BICYCLE : MS_MODEL_NONLINEAR;
+    o.early_stop = early != 0;
     if (o.window_start_s > o.duration_s - 1.0) {
         fprintf(stderr, "steersim turn: --window = %g is invalid (allowed: 0..duration - 1 = %g)\n",
                 o.window_start_s, o.duration_s - 1.0);
@@ -179,50 +130,11 @@ int steersim_turn_main(int argc, char **argv)
         }
     }
 
-    const unsigned nw = 2u * vp.n_axles;
     int32_t mdeg[MS_MAX_WHEELS];
-    if (angles && config) {
-        fprintf(stderr, "steersim turn: give --angles or --config, not both\n");
+    if (ms_steercfg_from_args(angles, config, vp.n_axles, vp.n_axles == 4 ? ms_maxangles_original.thesis_mdeg : NULL,
+                              mdeg, err, sizeof err) != 0) {
+        fprintf(stderr, "steersim turn: %s\n", err);
         return 2;
-    }
-    if (angles) {
-        double d[2 * MS_MAX_AXLES];
-        const int got = ms_text_numbers(angles, d, (int)nw);   /* read whole, never cut */
-        int bad = got < 0;
-        for (int k = 0; k < got; k++)
-            bad |= fabs(d[k]) > 60.0;
-        unsigned n = 0;
-        if (bad) {
-            fprintf(stderr, "steersim turn: --angles = '%s' is invalid (allowed: %u comma-separated "
-                    "angles in deg, |angle| <= 60, order L1..L%u,R1..R%u)\n", angles, nw, nw / 2, nw / 2);
-            return 2;
-        }
-        for (; n < (unsigned)got; n++)
-            mdeg[n] = (int32_t)lround(d[n] * 1000.0);
-        if (n != nw) {
-            fprintf(stderr, "steersim turn: --angles has %u values, the vehicle needs %u (L1..L%u,R1..R%u)\n",
-                    n, nw, nw / 2, nw / 2);
-            return 2;
-        }
-    } else if (config) {
-        ms_maxangles ma;
-        if (ms_cfgfile_load(config, &ma, err, sizeof err)) {
-            fprintf(stderr, "steersim turn: --config: %s\n", err);
-            return 2;
-        }
-        if (ma.n_axles != vp.n_axles) {
-            fprintf(stderr, "steersim turn: --config %s has %u axles, the vehicle %u\n", config,
-                    (unsigned)ma.n_axles, (unsigned)vp.n_axles);
-            return 2;
-        }
-        memcpy(mdeg, ma.thesis_mdeg, nw * sizeof mdeg[0]);
-    } else {
-        if (vp.n_axles != 4) {
-            fprintf(stderr, "steersim turn: the vehicle has %u axles: give --angles (%u values)\n",
-                    (unsigned)vp.n_axles, nw);
-            return 2;
-        }
-        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, nw * sizeof mdeg[0]);
     }
 
     ms_trace tr;
@@ -239,9 +151,9 @@ int steersim_turn_main(int argc, char **argv)
     ms_turn_result r;
     ms_steer_cfg cfg;
     ms_cfg_result cres;
-    if (ms_turn_steer_cfg(&vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
-        fprintf(stderr, "steersim turn: --angles: %s (%s)\n", ms_config_error_name(cres.code),
-                cres.field ? cres.field : "?");
+    if (ms_steercfg_for_vehicle(&vp, mdeg, &cfg, &cres) != MS_CFG_OK) {
+        ms_steercfg_error_text(&cfg, &cres, err, sizeof err);
+        fprintf(stderr, "steersim turn: %s: %s\n", config ? "--config" : "--angles", err);
         free(buf);
         return 2;
     }

@@ -111,10 +111,10 @@ int main(void)
             ms_node_note_ecu_fault(&app.node);
             ecu_diag.ecu_fault_periods++;
         }
-        const uint32_t failed_before = app.tx_failed;
+        const uint64_t failed_before = app.tx_failed;
         /* Without CAN the node still steps: no demand arrives, the core's
          * supervision holds the safe state, and TX failures are counted. */
-        (void)ecu_app_period(&app, have_can ? &hal : NULL, (uint32_t)ecu_tick_now_us(), elapsed,
+        (void)ecu_app_period(&app, have_can ? &hal : NULL, ecu_tick_now_us(), elapsed,
                              ECU_CAN_RX_RING);
         if (restart_unreported && app.tx_failed == failed_before)
             restart_unreported = false;   /* this period's status frame went to the controller */
@@ -132,7 +132,7 @@ int main(void)
         ecu_diag.can_init_attempts = can->stats.init_attempts;
         ecu_diag.can_init_failures = can->stats.init_failures;
         ecu_diag.can_busoff_recoveries = can->stats.busoff_recoveries;
-        ecu_diag.tx_failed = app.tx_failed;
+        ecu_diag.tx_failed = (uint32_t)app.tx_failed;   /* the low word: wraps as every diag counter */
         ecu_diag.stage = ECU_STAGE_LOOP;
         /* The period is complete: only now the watchdog is fed. */
         ecu_wdg_feed();

@@ -1,6 +1,6 @@
 """msbus.py - the multisteer bus frames a vehicle sends, encoded in Python from
 docs/can.md alone (sections 1 and 2), as an integrator would write them: not
-generated from, and sharing no code with, the C codec (core/ms_proto.c).
+generated from, and sharing no code with, the C codec (core/can/ms_proto.c).
 
     crc = e2e_crc(data_id, payload8)         CRC-8 SAE J1850 over data ID (low, high) + bytes 1..7
     demand_frame(counter, value, kind=0, mapping=1, seq=0)  -> (0x100, bytes(8))

@@ -23,8 +23,8 @@ usage_case() { # name, expected text, args...
   if [ $rc -eq 2 ] && grep -q -- "$want" "$tmp/u.err"; then pass "usage_$n"
   else fail "usage_$n" "rc=$rc, stderr: $(head -c 200 "$tmp/u.err")"; fi
 }
-usage_case period "--period-us: '999' is not an integer in \[1000, 1000000\]" --can mem --period-us 999
-usage_case trigger "--trigger: 'sometimes'" --can mem --trigger sometimes
+usage_case period "--period-us = '999' is not allowed (allowed: an integer in 1000 .. 1000000)" --can mem --period-us 999
+usage_case trigger "--trigger = 'sometimes' is not allowed (allowed: period, rx)" --can mem --trigger sometimes
 usage_case no_can "--can IFACE is required"
 usage_case unknown "unknown option '--frobnicate'" --can mem --frobnicate 1
 
@@ -75,6 +75,15 @@ kill -TERM $pid; wait $pid; rc=$?
 if [ $rc -eq 0 ] && [ "$(kv steps "$tmp/t.out")" -gt 0 ] 2>/dev/null && [ -s "$tmp/t.log" ] && ! ls "$tmp"/t.log.tmp* > /dev/null 2>&1; then
   pass sigterm
 else fail sigterm "rc=$rc steps=$(kv steps "$tmp/t.out")"; fi
+
+# steerd links the steering configuration, not a maneuver or a vehicle model.
+if command -v nm > /dev/null 2>&1; then
+  syms=$(nm "$SD" | grep -E ' [TtDdRrBb] (ms_turn|ms_dlc|ms_maneuver|ms_model|ms_vehicle|ms_bicycle|ms_tire|ms_trace|ms_course|ms_lanefn)' | awk '{print $3}' | tr '\n' ' ')
+  if [ -z "$syms" ] && nm "$SD" | grep -q ' T ms_steercfg_apply$'; then pass links_no_maneuver
+  else fail links_no_maneuver "maneuver or model symbols in $SD: $syms"; fi
+else
+  echo "SKIPPED steerd_links_no_maneuver: nm (binutils) not installed"
+fi
 
 # Node configuration files (--node-config: the node's own key = value settings).
 printf 'max_angles_mdeg = -27000,-13700,13700,27000, -23000,-8390,8390,23000\ndemand_timeout_us = 80000 # ms\n' > "$tmp/ok.cfg"

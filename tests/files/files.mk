@@ -19,3 +19,7 @@ $(BUILD)/tests/files/fuzz_files_replay: $(call obj,tests/files/fuzz_files_replay
 TESTS += $(BUILD)/tests/test_nodecfg
 $(BUILD)/tests/test_nodecfg: $(call obj,tests/files/test_nodecfg.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
+# The steering configuration from maximum angles (sim/ms_steercfg) and the node settings file.
+TESTS += $(BUILD)/tests/test_steercfg
+$(BUILD)/tests/test_steercfg: $(call obj,tests/files/test_steercfg.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)

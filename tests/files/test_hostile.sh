@@ -234,13 +234,14 @@ $SS turn --vehicle "$T/esc.veh" >> "$T/out" 2>> "$T/err"
 if ! grep -q "$esc" "$T/err" && [ "$(grep -c '\\x1b' "$T/err")" -ge 2 ]; then pass escapes_not_echoed
 else fail escapes_not_echoed "$(grep -c "$esc" "$T/err") lines carry a raw ESC: $(sed "s/$esc/<ESC>/g" "$T/err" | head -c 300)"; fi
 
-# ---- validated before the expensive part ----
+# ---- validated before the expensive part (sweep: --mutation-rate 8 fits the turn's 8 genes, not the
+# 7 of a lane change with b1 fixed) ----
 bad_cfg="-16,-29,13.7,27,-26.5,-13.6,8.39,23"   # L1 and L2 swapped: axle 2 steers more than axle 1
 timeout 120 $SO dlc --angles "$bad_cfg" --pop 4 --max-gen 2 --threads 1 --quiet --out "$T/late" > "$T/out" 2> "$T/err"; rc=$?
 if [ $rc -eq 2 ] && ! grep -q '^best_fitness=' "$T/out" && grep -q 'steering configuration' "$T/err"; then
   pass dlc_config_checked_first
 else fail dlc_config_checked_first "exit $rc, $(grep -E '^(best_fitness|cost_mm)=' "$T/out" | tr '\n' ' '): $(errof "$T/err")"; fi
-timeout 120 $SO sweep --b1 0.5 --dlc-gens 2 --mutation-rate 8 --pop 4 --max-gen 1 --threads 1 --out "$T/late2" > "$T/out" 2> "$T/err"; rc=$?
+timeout 120 $SO sweep --b1 0.5 --dlc-gens 2 --dlc-b1 3.25 --mutation-rate 8 --pop 4 --max-gen 1 --threads 1 --out "$T/late2" > "$T/out" 2> "$T/err"; rc=$?
 if [ $rc -eq 2 ] && ! grep -q '^b1=' "$T/err" && grep -q 'lane-change GA' "$T/err"; then pass sweep_checked_first
 else fail sweep_checked_first "exit $rc: $(errof "$T/err")"; fi
 
