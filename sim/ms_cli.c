@@ -1,6 +1,7 @@
 /* ms_cli.c - the shared command-line layer, see ms_cli.h. */
 #include "ms_cli.h"
 
+#include "ms_atomic_file.h"
 #include "ms_textfile.h"
 
 #include <errno.h>
@@ -23,6 +24,18 @@ int ms_cli_args_ok(const char *prog, int argc, char **argv)
         return 0;
     fprintf(stderr, "%s: %s\n", prog, err);
     return MS_CLI_USAGE;
+}
+
+int ms_cli_outputs_ok(const char *prog, const char *const *paths, const char *const *opts, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        char why[400];
+        if (paths[k] && ms_atomic_check_target(paths[k], why, sizeof why) != 0) {
+            fprintf(stderr, "%s: %s: %s: %s\n", prog, opts[k], paths[k], why);
+            return MS_CLI_USAGE;
+        }
+    }
+    return 0;
 }
 
 int ms_cli_number(const char *prog, const char *opt, const char *s, double lo, double hi, const char *allowed,

@@ -54,6 +54,11 @@ typedef struct {
  * ms_cli_dispatch check first, so no escape sequence is ever echoed. */
 int ms_cli_args_ok(const char *prog, int argc, char **argv);
 
+/* The output files of a run, checked before it starts (sim/ms_atomic_file.h:
+ * absent or a regular file, in a directory that exists): paths[k] (NULL: not
+ * given) for option opts[k].  0, or "PROG: OPT: PATH: why" and MS_CLI_USAGE. */
+int ms_cli_outputs_ok(const char *prog, const char *const *paths, const char *const *opts, size_t n);
+
 /* Print "PROG: OPT = 'VAL' is not allowed (allowed: ALLOWED)" (VAL made visible); returns MS_CLI_USAGE. */
 int ms_cli_bad_value(const char *prog, const char *opt, const char *val, const char *allowed);
 

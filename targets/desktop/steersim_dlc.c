@@ -137,11 +137,8 @@ int steersim_dlc_main(int argc, char **argv, int single)
     char verr[1024];
     /* the outputs are checked before the run: a path that cannot be written fails now */
     const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
-    for (int k = 0; k < 2; k++)
-        if (outs[k] && ms_atomic_check_target(outs[k], verr, sizeof verr) != 0) {
-            fprintf(stderr, "steersim %s: %s: %s: %s\n", cmd, out_opt[k], outs[k], verr);
-            return 2;
-        }
+    if (ms_cli_outputs_ok(prog, outs, out_opt, 2))
+        return 2;
     if (vehfile && ms_vehfile_load(vehfile, &vp, verr, sizeof verr) != 0) {
         fprintf(stderr, "steersim %s: --vehicle: %s\n", cmd, verr);
         return 2;

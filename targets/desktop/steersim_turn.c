@@ -108,11 +108,8 @@ int steersim_turn_main(int argc, char **argv)
     }
     /* the outputs are checked before the run: a path that cannot be written fails now */
     const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
-    for (int k = 0; k < 2; k++)
-        if (outs[k] && ms_atomic_check_target(outs[k], err, sizeof err) != 0) {
-            fprintf(stderr, "steersim turn: %s: %s: %s\n", out_opt[k], outs[k], err);
-            return 2;
-        }
+    if (ms_cli_outputs_ok("steersim turn", outs, out_opt, 2))
+        return 2;
     if (vehfile && ms_vehfile_load(vehfile, &vp, err, sizeof err) != 0) {
         fprintf(stderr, "steersim turn: --vehicle: %s\n", err);
         return 2;

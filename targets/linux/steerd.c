@@ -100,11 +100,9 @@ int main(int argc, char **argv)
         return pr == MS_CLI_HELP ? 0 : pr;
 
     /* the log's path is checked before the node starts (not at its end) */
-    char lerr[600];
-    if (d.opt.log && ms_atomic_check_target(d.opt.log, lerr, sizeof lerr) != 0) {
-        fprintf(stderr, "steerd: --log: %s: %s\n", d.opt.log, lerr);
+    const char *const log_path[1] = {d.opt.log}, *const log_opt[1] = {"--log"};
+    if (ms_cli_outputs_ok("steerd", log_path, log_opt, 1))
         return 2;
-    }
     ms_steer_cfg cfg = ms_cfg_original;
     ms_steer_params par = ms_steer_params_default;
     ms_node_cfg ncfg = ms_node_cfg_default;
