@@ -23,27 +23,26 @@ if ! "$CLANG" -fsanitize=fuzzer,address,undefined -o "$tmp/probe" "$tmp/probe.c"
   skip_all "clang cannot link libFuzzer ($(head -c 200 "$tmp/probe.log" | tr '\n' ' ')); install libclang-rt-14-dev"
 fi
 
-# The readers and what they use, compiled once with the fuzzer's instrumentation.
-lib="sim/ms_textfile.c sim/ms_vehfile.c sim/ms_tirfile.c sim/ms_cfgfile.c sim/ms_ckpt.c sim/ms_ga.c sim/ms_rng.c
-     sim/ms_atomic_file.c sim/ms_nodecfg.c core/model/ms_vehicle.c core/model/ms_tire.c core/model/ms_vehicle_ref.c
-     core/steer/ms_steer.c core/steer/ms_config.c core/steer/ms_fixed.c core/can/ms_node.c core/can/ms_e2e.c
-     core/can/ms_proto.c"
+# The readers and everything they may use (every source of sim/ and core/),
+# compiled once with the fuzzer's instrumentation into an archive: the link
+# takes what each target needs, whatever files the readers come to use.
 CF="-std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -Wall -Werror -Icore/steer -Icore/can -Icore/model -Ihal -Isim -Itests -Itests/files"
 objs=""
-for s in $lib; do
-  o="$tmp/$(basename "$s" .c).o"
+for s in sim/*.c core/steer/*.c core/can/*.c core/model/*.c; do
+  o="$tmp/$(echo "$s" | tr '/' '_' | sed 's/\.c$//').o"
   if ! nice "$CLANG" $CF -fsanitize=fuzzer-no-link -c "$s" -o "$o" >"$tmp/build.log" 2>&1; then
     for r in $readers; do echo "FAIL fuzz_$r: build of $s failed: $(head -c 400 "$tmp/build.log" | tr '\n' ' ')"; done
     exit 1
   fi
   objs="$objs $o"
 done
+ar rcs "$tmp/libfuzzsim.a" $objs
 
 status=0
 for r in $readers; do
   name=fuzz_$r
-  if ! nice "$CLANG" $CF -DMS_LIBFUZZER -fsanitize=fuzzer "tests/files/fuzz_$r.c" $objs -lm -lpthread \
+  if ! nice "$CLANG" $CF -DMS_LIBFUZZER -fsanitize=fuzzer "tests/files/fuzz_$r.c" "$tmp/libfuzzsim.a" -lm -lpthread \
        -o "$out/$name" >"$tmp/build.log" 2>&1; then
     echo "FAIL $name: build failed: $(head -c 400 "$tmp/build.log" | tr '\n' ' ')"; status=1; continue
   fi
