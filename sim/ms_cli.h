@@ -10,8 +10,9 @@
  *     PROG: unknown option 'OPT' (see --help)
  *     PROG: OPT needs a value (see --help)
  *
- * and exit status MS_CLI_USAGE (2).  Numbers are whole strings (no trailing
- * characters, no overflow, finite); integers take no sign.  Maximum wheel
+ * and exit status MS_CLI_USAGE (2).  Numbers follow the one decimal grammar of
+ * sim/ms_textfile.h (no hex, inf or nan; finite; lists read whole); integers
+ * are decimal digits only.  An argument holding a control byte is refused first.  Maximum wheel
  * angles have their own policy in sim/ms_steercfg.h.
  */
 #ifndef MS_CLI_H
@@ -48,7 +49,17 @@ typedef struct {
     unsigned flags;          /* the program's own marks, unused here */
 } ms_opt;
 
-/* Print "PROG: OPT = 'VAL' is not allowed (allowed: ALLOWED)"; returns MS_CLI_USAGE. */
+/* 0 when no argument holds a control byte, else the message ("PROG: argument N
+ * '...\x1b...' holds a control byte") and MS_CLI_USAGE: ms_cli_parse and
+ * ms_cli_dispatch check first, so no escape sequence is ever echoed. */
+int ms_cli_args_ok(const char *prog, int argc, char **argv);
+
+/* The output files of a run, checked before it starts (sim/ms_atomic_file.h:
+ * absent or a regular file, in a directory that exists): paths[k] (NULL: not
+ * given) for option opts[k].  0, or "PROG: OPT: PATH: why" and MS_CLI_USAGE. */
+int ms_cli_outputs_ok(const char *prog, const char *const *paths, const char *const *opts, size_t n);
+
+/* Print "PROG: OPT = 'VAL' is not allowed (allowed: ALLOWED)" (VAL made visible); returns MS_CLI_USAGE. */
 int ms_cli_bad_value(const char *prog, const char *opt, const char *val, const char *allowed);
 
 /* s as a finite number in lo..hi into *out; 0, or the message (allowed: the

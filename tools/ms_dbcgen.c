@@ -5,6 +5,7 @@
 
 #include "ms_atomic_file.h"
 #include "ms_dbc.h"
+#include "ms_textfile.h"
 
 static void usage(FILE *f)
 {
@@ -16,6 +17,11 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     const char *out = NULL;
+    char aerr[600];
+    if (ms_text_args_ok(argc, argv, aerr, sizeof aerr) != 0) {
+        fprintf(stderr, "ms_dbcgen: %s\n", aerr);
+        return 2;
+    }
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
             usage(stdout);
@@ -33,7 +39,7 @@ int main(int argc, char **argv)
     ms_atomic_file af;
     if (ms_atomic_open(&af, out) != 0) {
         const int e = errno;
-        fprintf(stderr, "ms_dbcgen: %s: cannot create its temp file: %s\n", out, strerror(e));
+        fprintf(stderr, "ms_dbcgen: %s: cannot create: %s\n", out, ms_atomic_strerror(e));
         return e == ENAMETOOLONG ? 2 : 1;
     }
     if (ms_dbc_write(af.f) != 0) {
@@ -42,7 +48,7 @@ int main(int argc, char **argv)
         return 1;
     }
     if (ms_atomic_commit(&af) != 0) {
-        fprintf(stderr, "ms_dbcgen: %s: %s\n", out, strerror(errno));
+        fprintf(stderr, "ms_dbcgen: %s: %s\n", out, ms_atomic_strerror(errno));
         return 1;
     }
     return 0;

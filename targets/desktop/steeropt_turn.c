@@ -89,28 +89,37 @@ static int turn_report(app *a, const ms_ga *ga, const char *dir)
     printf("change_radius_pct=%.3f\nchange_max_slip_pct=%.3f\n", dr, ds);
     printf("fitness_of_original=%.6f\n", ms_prob_turn_biased(t->b1, ro.radius_mm, ro.max_slip_deg));
     /* files */
-    char path[1100], extra[512];
+    char path[PATH_CAP], extra[512];
     ms_maxangles ma = {4, {0}};
     ms_prob_turn_mdeg(best, ma.thesis_mdeg);
     snprintf(extra, sizeof extra,
              "x_source = steeropt turn (GA best)\nx_fitness = %.10g\nx_seed = %" PRIu64
              "\nx_radius_mm = %.3f\nx_max_slip_deg = %.4f\n",
              ga->res[0].fitness, ga->set.seed, rb.radius_mm, rb.max_slip_deg);
-    path_in(path, sizeof path, dir, "best.cfg");
+    if (path_in(path, sizeof path, dir, "best.cfg")) {
+        free(buf);
+        return -1;
+    }
     if (ms_cfgfile_write(path, &ma, extra)) {
-        fprintf(stderr, "steeropt: %s: %s\n", path, strerror(errno));
+        fprintf(stderr, "steeropt: %s: %s\n", path, ms_atomic_strerror(errno));
         rc = -1;
     }
     printf("best_config=%s\n", path);
     char err[256];
-    path_in(path, sizeof path, dir, "turn.svg");
+    if (path_in(path, sizeof path, dir, "turn.svg")) {
+        free(buf);
+        return -1;
+    }
     if (ms_plot_turn_svg(path, &tr, &rb, t->vp, t->opts.window_start_s, "best individual: steady turn", err,
                          sizeof err)) {
         fprintf(stderr, "steeropt: %s: %s\n", path, err);
         rc = -1;
     }
     printf("turn_svg=%s\n", path);
-    path_in(path, sizeof path, dir, "turn.csv");
+    if (path_in(path, sizeof path, dir, "turn.csv")) {
+        free(buf);
+        return -1;
+    }
     if (ms_trace_write_csv(&tr, path, err, sizeof err)) {
         fprintf(stderr, "steeropt: %s: %s\n", path, err);
         rc = -1;
@@ -157,15 +166,29 @@ int cmd_turn(int argc, char **argv)
     if (r)
         return r == PARSED_HELP ? 0 : r;
     if (c.resume_dir) {
-        const char *s;
-        if ((s = ms_ckpt_extra(&h, "bias")))
-            b1 = strtod(s, NULL);
-        if ((s = ms_ckpt_extra(&h, "fitness")))
-            penalty = !strcmp(s, "penalty");
-        if ((s = ms_ckpt_extra(&h, "early_stop")))
-            early = atoi(s);
-        if ((s = ms_ckpt_extra(&h, "run")))
-            run = (unsigned)atoi(s);
+        /* the problem's settings from the checkpoint, each range-checked: never guessed */
+        char err[300] = "";
+        uint64_t es = 0, rn = 0;
+        const char *fit = ms_ckpt_extra(&h, "fitness");
+        int bad = ms_ckpt_extra_number(&h, "bias", 0.0, 1.0, &b1, err, sizeof err);
+        if (bad == 1)
+            snprintf(err, sizeof err, "checkpoint lacks extra bias");
+        if (!bad && (!fit || (strcmp(fit, "biased") && strcmp(fit, "penalty")))) {
+            bad = -1;
+            snprintf(err, sizeof err, "checkpoint extra fitness = '%s' (allowed: biased, penalty)",
+                     fit ? fit : "(missing)");
+        }
+        if (!bad)
+            bad = ms_ckpt_extra_uint(&h, "early_stop", 0, 1, &es, err, sizeof err) < 0;
+        if (!bad)
+            bad = ms_ckpt_extra_uint(&h, "run", 0, 6, &rn, err, sizeof err) < 0;
+        if (bad) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
+        penalty = !strcmp(fit, "penalty");
+        early = (int)es;
+        run = (unsigned)rn;
     } else if (run) {
         /* the preset first, then the command line again over it: explicit flags override it */
         common_opts c2;
@@ -189,7 +212,11 @@ int cmd_turn(int argc, char **argv)
     ms_ga_problem p;
     ms_prob_turn_problem(&ta.t, &p);
     app a;
-    app_init(&a, "turn", &c, &p, ms_turn_gene_name, turn_report, &ta);
+    if (app_init(&a, "turn", &c, &p, ms_turn_gene_name, turn_report, &ta))
+        return 1;
+    a.files[0] = "best.cfg";
+    a.files[1] = "turn.svg";
+    a.files[2] = "turn.csv";
     add_extra(&a, "run", "%u", run);
     add_extra(&a, "bias", "%.17g", b1);
     add_extra(&a, "fitness", "%s", kind == MS_TURN_FIT_PENALTY ? "penalty" : "biased");

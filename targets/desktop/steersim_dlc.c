@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "ms_cli.h"
+#include "ms_atomic_file.h"
 #include "ms_dlc.h"
 #include "ms_plots.h"
 #include "ms_report.h"
@@ -134,6 +135,10 @@ int steersim_dlc_main(int argc, char **argv, int single)
 
     ms_vehicle_params vp = ms_vehicle_ref8x8;
     char verr[1024];
+    /* the outputs are checked before the run: a path that cannot be written fails now */
+    const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
+    if (ms_cli_outputs_ok(prog, outs, out_opt, 2))
+        return 2;
     if (vehfile && ms_vehfile_load(vehfile, &vp, verr, sizeof verr) != 0) {
         fprintf(stderr, "steersim %s: --vehicle: %s\n", cmd, verr);
         return 2;
