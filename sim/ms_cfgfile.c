@@ -50,9 +50,8 @@ int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char
             }
             have_format = 1;
         } else if (!strcmp(key, "axles")) {
-            char *end;
-            const long v = strtol(value, &end, 10);
-            if (*end || end == value || v < 1 || v > MS_MAX_AXLES) {
+            uint64_t v = 0;
+            if (ms_text_uint(value, 1, MS_MAX_AXLES, &v) != 0) {
                 ms_text_errf(err, err_len, "%s:%d: axles = '%s' (allowed: integer 1..%d)", name, lineno, value,
                      MS_MAX_AXLES);
                 return -1;
@@ -65,11 +64,9 @@ int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char
                 ms_text_errf(err, err_len, "%s:%d: key '%s' (axles 1..%d)", name, lineno, key, MS_MAX_AXLES);
                 return -1;
             }
-            char *end;
-            errno = 0;
-            const double deg = strtod(value, &end);
+            double deg = 0.0;
             int32_t mdeg = 0;
-            const int pol = (*end || end == value || errno) ? -1 : ms_maxangle_deg_to_mdeg(deg, &mdeg);
+            const int pol = ms_text_number(value, &deg) != 0 ? -1 : ms_maxangle_deg_to_mdeg(deg, &mdeg);
             if (pol == -1) {
                 ms_text_errf(err, err_len, "%s:%d: %s = '%s' (allowed: degrees in [-90, 90])", name, lineno, key,
                      value);
@@ -124,21 +121,12 @@ int ms_cfgfile_parse(const char *text, const char *name, ms_maxangles *out, char
 
 int ms_cfgfile_load(const char *path, ms_maxangles *out, char *err, size_t err_len)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        ms_text_errf(err, err_len, "%s: %s", path, strerror(errno));
+    char *text = ms_read_text_file(path, err, err_len);
+    if (!text)
         return -1;
-    }
-    char text[16384];
-    const size_t n = fread(text, 1, sizeof text - 1, f);
-    const int too_big = !feof(f);
-    fclose(f);
-    if (too_big) {
-        ms_text_errf(err, err_len, "%s: larger than %zu bytes", path, sizeof text - 1);
-        return -1;
-    }
-    text[n] = '\0';
-    return ms_cfgfile_parse(text, path, out, err, err_len);
+    const int rc = ms_cfgfile_parse(text, path, out, err, err_len);
+    free(text);
+    return rc;
 }
 
 int ms_cfgfile_write(const char *path, const ms_maxangles *a, const char *extra_lines)

@@ -88,6 +88,8 @@ ms_turn_status ms_prob_calib_eval(const ms_prob_calib *c, const double *g, const
         const ms_turn_status st = ms_turn_run_local(&vp, o, ms_calib_config_mdeg[k], NULL, &res);
         if (st != MS_TURN_OK)
             return st;
+        if (res.lost)   /* spun out or left the model's range: no figures */
+            return MS_TURN_E_MODEL;
         double *f = &ev->figures[4 * k];
         f[0] = res.radius_mm;
         f[1] = res.max_slip_deg;

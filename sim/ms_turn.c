@@ -37,6 +37,30 @@ const char *ms_turn_status_name(ms_turn_status s)
     return "unknown";
 }
 
+const char *ms_turn_lost_name(ms_turn_lost l)
+{
+    switch (l) {
+    case MS_TURN_LOST_NONE: return "none";
+    case MS_TURN_LOST_SPIN_OUT: return "spin-out";
+    case MS_TURN_LOST_SPEED_LOW: return "speed-below-model-range";
+    case MS_TURN_LOST_SPEED_HIGH: return "speed-above-model-range";
+    case MS_TURN_LOST_NOT_FINITE: return "state-not-finite";
+    case MS_TURN_LOST_ROLLOVER: return "rollover";
+    }
+    return "unknown";
+}
+
+/* The run ends here, reported as not steady with what happened (not as an error:
+ * spinning out or leaving the model's range is what this vehicle does at this speed). */
+static void lose(ms_turn_result *res, ms_turn_lost why, uint64_t t_us, const ms_sample *last)
+{
+    res->lost = why;
+    res->lost_at_s = (double)t_us * 1e-6;
+    res->lost_speed_mps = last->speed_mps;
+    res->lost_body_slip_deg = atan2(last->v_mps, last->u_mps) * R2D;
+    res->lost_yaw_rate_dps = last->yaw_rate_radps * R2D;
+}
+
 void ms_turn_opts_default(ms_turn_opts *o)
 {
     o->model = MS_MODEL_NONLINEAR;
@@ -164,6 +188,10 @@ static bool turn_on_sample(void *ctx, const ms_sample *out)
     const ms_turn_opts *o = t->o;
     win_stats *w = &t->w;
     const uint64_t te_us = out->t_us;   /* time at the end of this step */
+    if (fabs(atan2(out->v_mps, out->u_mps)) * R2D > MS_TURN_SPIN_OUT_DEG) {
+        lose(t->res, MS_TURN_LOST_SPIN_OUT, te_us, out);
+        return true;
+    }
     if (o->early_stop && te_us >= t->es_next_us && fabs(out->yaw_rate_radps) > 1e-6) {
         t->es_next_us += ES_CHECK_US;
         inst_fig f;
@@ -298,7 +326,16 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
     const ms_maneuver_end end = ms_maneuver_run(vp, &mo, &dem, provider, ctx, obs, 2, &mr);
     if (end == MS_MAN_E_OPTS)
         return opt_fail(res, mr.field);
-    if (end == MS_MAN_E_MODEL || end == MS_MAN_E_PROVIDER) {
+    if (end == MS_MAN_E_MODEL &&
+        (mr.model_err.code == MS_VEH_E_SPEED_RANGE || mr.model_err.code == MS_VEH_E_NONFINITE ||
+         mr.model_err.code == MS_VEH_E_ROLLOVER)) {
+        /* the target was checked above: a speed, roll or state error is the vehicle's own */
+        const ms_turn_lost why = mr.model_err.code == MS_VEH_E_NONFINITE ? MS_TURN_LOST_NOT_FINITE
+                                 : mr.model_err.code == MS_VEH_E_ROLLOVER ? MS_TURN_LOST_ROLLOVER
+                                 : mr.last.speed_mps < o->speed_mps    ? MS_TURN_LOST_SPEED_LOW
+                                                                       : MS_TURN_LOST_SPEED_HIGH;
+        lose(res, why, mr.steps * mr.dt_us, &mr.last);
+    } else if (end == MS_MAN_E_MODEL || end == MS_MAN_E_PROVIDER) {
         /* the turn's figures need the whole run: none after a failure */
         res->model_err = mr.model_err;
         res->provider_rc = mr.provider_rc;
@@ -332,7 +369,7 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
         res->status = MS_TURN_OK;
         return MS_TURN_OK;
     }
-    res->simulated_s = (double)t.end_us * 1e-6;
+    res->simulated_s = res->lost ? res->lost_at_s : (double)t.end_us * 1e-6;
 
     /* figures */
     const win_stats *w = &t.w;
@@ -382,6 +419,17 @@ ms_turn_status ms_turn_run(const ms_vehicle_params *vp, const ms_turn_opts *o,
         ns |= MS_TURN_NS_SLIP_DRIFT;
     if (w->lifted)
         ns |= MS_TURN_NS_LIFTOFF;
+    if (res->lost) {
+        ns |= MS_TURN_NS_LOST;
+        if (w->n == 0.0) {
+            /* lost before the window: there are no figures */
+            res->radius_mm = res->radius_lsq_mm = res->radius_cog_mm = NAN;
+            res->radius_half1_mm = res->radius_half2_mm = res->max_slip_deg = NAN;
+            res->lat_acc_cog_g = res->lat_acc_body_g = res->roll_deg = res->yaw_rate_dps = NAN;
+            res->min_fz_n = res->mean_speed_mps = res->max_speed_dev_mps = NAN;
+            res->max_slip_wheel = -1;
+        }
+    }
     res->not_steady = ns;
     res->steady = ns == 0;
     res->status = MS_TURN_OK;

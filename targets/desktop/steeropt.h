@@ -16,7 +16,9 @@
 #include "ms_ckpt.h"
 #include "ms_cli.h"
 #include "ms_ga.h"
+#include "ms_atomic_file.h"
 #include "ms_ga_pool.h"
+#include "ms_outdir.h"
 #include "ms_vehicle.h"
 
 #define USAGE_ERR MS_CLI_USAGE   /* exit status of a usage error */
@@ -30,11 +32,12 @@ typedef struct {
     const char *out_dir;
     const char *resume_dir;
     int ga_flags_given;          /* a GA setting was given (refused with --resume) */
+    int max_gen_given;           /* --max-gen N given: with --resume it raises the run's limit */
     const char *vehicle_path;    /* --vehicle FILE (NULL: the built-in reference 8x8) */
     int quiet;
     const ms_vehicle_params *vehicle;  /* the run's vehicle (setup_vehicle) */
     ms_vehicle_params vehicle_buf;
-    char vehicle_path_buf[1024];
+    char vehicle_path_buf[sizeof ((ms_ckpt_kv *)0)->value];   /* a checkpoint's vehicle extra fits */
 } common_opts;
 
 /* ms_opt.flags of a subcommand's own options. */
@@ -63,11 +66,16 @@ int need_4_axles(void);
 /* A number lo..hi for option opt (the message of sim/ms_cli). */
 int parse_f(const char *opt, const char *s, double lo, double hi, double *v);
 
-/* The --out directory (and its parents), or a message naming it; 0 or -1. */
-int make_out_dir(const char *dir);
+/* Room for any output path: ms_outdir_open refuses a directory that leaves less. */
+#define PATH_CAP (MS_ATOMIC_PATH_MAX + 64)
 
-/* "dir/name" into buf. */
-void path_in(char *buf, size_t len, const char *dir, const char *name);
+/* The --out (or --resume: opt) directory, created, locked for this run and
+ * cleaned of killed writers' temp files (sim/ms_outdir.h); 0, or -1 after a
+ * message naming it. */
+int open_out_dir(ms_outdir *od, const char *opt, const char *dir, int quiet);
+
+/* "dir/name" into buf[len]; 0, or -1 after a message when it does not fit (never cut). */
+int path_in(char *buf, size_t len, const char *dir, const char *name);
 
 /* Monotonic seconds (progress rates and wall times). */
 double now_s(void);
@@ -78,6 +86,8 @@ int stop_requested(void);
 
 /* ---- the run harness ------------------------------------------------------ */
 
+#define MS_MAX_REPORT_FILES 4
+
 typedef struct app app;
 struct app {
     const char *name;            /* checkpoint problem name */
@@ -87,18 +97,22 @@ struct app {
     uint32_t n_extra;
     /* after the run: print the best individual's figures and write its files */
     int (*report)(app *a, const ms_ga *ga, const char *dir);
+    const char *files[MS_MAX_REPORT_FILES + 1];   /* the files report writes (NULL-terminated):
+                                                     what --resume of a complete run lists */
     void *ctx;
 };
 
 /* The run's app: its checkpoint problem name, the problem, how its genes are
  * named, the report after the run (may be NULL) and its context, and the
- * vehicle extra every problem records. */
-void app_init(app *a, const char *name, const common_opts *c, const ms_ga_problem *prob,
+ * vehicle extra every problem records (its absolute path); 0, or -1 after a
+ * message when that path cannot be resolved or recorded. */
+int app_init(app *a, const char *name, const common_opts *c, const ms_ga_problem *prob,
               const char *(*gene_name)(unsigned k), int (*report)(app *a, const ms_ga *ga, const char *dir),
               void *ctx);
 
-/* One key = value of the checkpoint header (and of the key=value output). */
-void add_extra(app *a, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* One key = value of the checkpoint header (and of the key=value output); 0, or
+ * -1 after a message when it does not fit the checkpoint format (never cut). */
+int add_extra(app *a, const char *key, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Run the GA of a with c's settings in --out DIR (default_dir without one) or
  * --resume DIR: progress on stderr, generations.csv, checkpoint.txt,

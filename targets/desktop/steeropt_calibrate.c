@@ -99,11 +99,12 @@ static int calib_report(app *a, const ms_ga *ga, const char *dir)
         snprintf(bounds, sizeof bounds, "%g..%g", ca->cal.lo[k], ca->cal.hi[k]);
         printf("%-36s %12.6g %12s %12.6g\n", ms_calib_gene_name(k), x[k], bounds, cur[k]);
     }
-    char path[1100];
-    path_in(path, sizeof path, dir, "calibrated.txt");
+    char path[PATH_CAP];
+    if (path_in(path, sizeof path, dir, "calibrated.txt"))
+        return -1;
     ms_atomic_file af; /* temp + fsync + rename: a reader never sees half a file */
     if (ms_atomic_open(&af, path) != 0) {
-        fprintf(stderr, "steeropt calibrate: %s: cannot create: %s\n", path, strerror(errno));
+        fprintf(stderr, "steeropt calibrate: %s: cannot create: %s\n", path, ms_atomic_strerror(errno));
         return -1;
     }
     fprintf(af.f, "# steeropt calibrate: fitted parameters of the reference 8x8 (METHOD.md 1.1 and 1.2)\n");
@@ -113,7 +114,7 @@ static int calib_report(app *a, const ms_ga *ga, const char *dir)
         fprintf(af.f, "# %s = %.6g (target %.6g, residual %.3g)\n", ms_calib_figure_name(i), ev.figures[i],
                 ms_calib_target[i], ev.figures[i] - ms_calib_target[i]);
     if (ms_atomic_commit(&af) != 0) {
-        fprintf(stderr, "steeropt calibrate: %s: write failed: %s\n", path, strerror(errno));
+        fprintf(stderr, "steeropt calibrate: %s: write failed: %s\n", path, ms_atomic_strerror(errno));
         return -1;
     }
     printf("calibrated_file=%s\n", path);
@@ -164,7 +165,9 @@ int cmd_calibrate(int argc, char **argv)
     ms_ga_problem p;
     ms_prob_calib_problem(&ca.cal, &p);
     app a;
-    app_init(&a, "calibrate", &c, &p, ms_calib_gene_name, calib_report, &ca);
+    if (app_init(&a, "calibrate", &c, &p, ms_calib_gene_name, calib_report, &ca))
+        return 1;
+    a.files[0] = "calibrated.txt";
     return run_ga(&a, &c, "build/steeropt-calibrate");
 }
 

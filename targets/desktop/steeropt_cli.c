@@ -65,7 +65,8 @@ static const char common_help[] =
     "  --seed N             generator seed (default 1)\n"
     "  --threads N          evaluation threads (default: the number of cores)\n"
     "  --out DIR            output directory (default build/steeropt-<command>)\n"
-    "  --resume DIR         continue the run checkpointed in DIR (settings from the checkpoint)\n"
+    "  --resume DIR         continue the run checkpointed in DIR (settings from the checkpoint;\n"
+    "                       --max-gen N with it raises the run's generation limit)\n"
     "  --vehicle FILE       vehicle parameter file instead of the built-in reference 8x8\n"
     "  --quiet              no progress lines\n";
 
@@ -161,7 +162,9 @@ static void common_table(common_opts *c, ms_opt t[N_COMMON])
         { .name = "--mutation-rate", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_rate, .flags = CO_GA },
         { .name = "--elite", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_elite, .flags = CO_GA },
         { .name = "--tournament", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_tournament, .flags = CO_GA },
-        { .name = "--max-gen", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_max_gen, .flags = CO_GA },
+        /* not CO_GA: with --resume it raises the checkpoint's limit */
+        { .name = "--max-gen", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_max_gen,
+          .given = &c->max_gen_given },
         { .name = "--stall-gen", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_stall_gen, .flags = CO_GA },
         { .name = "--avg-target", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_avg, .flags = CO_GA },
         { .name = "--best-target", .kind = MS_OPT_CUSTOM, .dst = &c->set, .parse = co_best, .flags = CO_GA },
@@ -188,14 +191,19 @@ void common_defaults(common_opts *c)
 static int resume_header(common_opts *c, const char *problem, ms_ckpt_header *h)
 {
     if (c->ga_flags_given) {
-        fprintf(stderr, "steeropt: --resume takes the GA settings from the checkpoint; only --threads "
-                        "and --quiet may be given with it\n");
+        fprintf(stderr, "steeropt: --resume takes the GA settings from the checkpoint; only --threads, "
+                        "--quiet and --max-gen (raising the limit) may be given with it\n");
         return USAGE_ERR;
     }
-    char path[1100], err[512];
-    path_in(path, sizeof path, c->resume_dir, "checkpoint.txt");
+    const uint32_t max_gen = c->set.max_gen;
+    char path[PATH_CAP], err[1200];
+    if (path_in(path, sizeof path, c->resume_dir, "checkpoint.txt"))
+        return USAGE_ERR;
     if (ms_ckpt_read_header(path, h, err, sizeof err)) {
-        fprintf(stderr, "steeropt: --resume %s: %s\n", c->resume_dir, err);
+        struct stat st;
+        const int none = stat(path, &st) != 0 && errno == ENOENT;
+        fprintf(stderr, "steeropt: --resume %s: %s%s\n", c->resume_dir, err,
+                none ? " (no generation was checkpointed there: nothing to resume; start it again)" : "");
         return 1;
     }
     if (strcmp(h->problem, problem)) {
@@ -204,9 +212,21 @@ static int resume_header(common_opts *c, const char *problem, ms_ckpt_header *h)
         return USAGE_ERR;
     }
     c->set = h->set;
+    if (c->max_gen_given) {
+        if (max_gen < h->set.max_gen) {
+            fprintf(stderr, "steeropt: --max-gen %u with --resume %s: the run's limit is %u; it can be raised, not "
+                            "lowered\n", max_gen, c->resume_dir, h->set.max_gen);
+            return USAGE_ERR;
+        }
+        c->set.max_gen = max_gen;
+    }
     const char *veh = ms_ckpt_extra(h, "vehicle");
-    if (veh && strcmp(veh, "builtin")) {
-        snprintf(c->vehicle_path_buf, sizeof c->vehicle_path_buf, "%s", veh);
+    if (!veh) {
+        fprintf(stderr, "steeropt: --resume %s: the checkpoint has no extra 'vehicle'\n", c->resume_dir);
+        return 1;
+    }
+    if (strcmp(veh, "builtin")) {
+        snprintf(c->vehicle_path_buf, sizeof c->vehicle_path_buf, "%s", veh);   /* fits: the size of an extra */
         c->vehicle_path = c->vehicle_path_buf;
     }
     return 0;
@@ -288,33 +308,24 @@ int need_4_axles(void)
 
 /* ---- files ---------------------------------------------------------------- */
 
-static int mkdir_p(const char *dir)
+int open_out_dir(ms_outdir *od, const char *opt, const char *dir, int quiet)
 {
-    char buf[1024];
-    if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf)
+    char err[1200];
+    if (ms_outdir_open(od, dir, err, sizeof err) != 0) {
+        fprintf(stderr, "steeropt: %s %s\n", opt, err);
         return -1;
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    if (mkdir(buf, 0777) && errno != EEXIST)
-        return -1;
+    }
+    if (od->stale_removed && !quiet)
+        fprintf(stderr, "steeropt: %s: removed %d temp file(s) left by killed runs\n", dir, od->stale_removed);
     return 0;
 }
 
-int make_out_dir(const char *dir)
+int path_in(char *buf, size_t len, const char *dir, const char *name)
 {
-    if (mkdir_p(dir) == 0)
-        return 0;
-    fprintf(stderr, "steeropt: --out %s: cannot create: %s\n", dir, strerror(errno));
-    return -1;
+    const int n = snprintf(buf, len, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= len) {
+        fprintf(stderr, "steeropt: %s/%s: path longer than %zu bytes\n", dir, name, len - 1);
+        return -1;
+    }
+    return 0;
 }
-
-void path_in(char *buf, size_t len, const char *dir, const char *name)
-{
-    snprintf(buf, len, "%s/%s", dir, name);
-}
-

@@ -58,9 +58,13 @@ int cmd_sphere(int argc, char **argv)
     if (r)
         return r == PARSED_HELP ? 0 : r;
     if (c.resume_dir) {
-        const char *s = ms_ckpt_extra(&h, "eval_delay_us");
-        if (s)
-            sa.delay_us = (unsigned)strtoul(s, NULL, 10);
+        char err[300];
+        uint64_t d = 0;
+        if (ms_ckpt_extra_uint(&h, "eval_delay_us", 0, 10000000, &d, err, sizeof err) < 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
+        sa.delay_us = (unsigned)d;
     }
     for (int k = 0; k < 8; k++) {
         sa.lo[k] = -5.0;
@@ -70,7 +74,8 @@ int cmd_sphere(int argc, char **argv)
     const ms_ga_problem p = { .n_genes = 8, .lo = sa.lo, .hi = sa.hi, .grid = sa.grid, .eval = sphere_eval,
                               .ctx = &sa };
     app a;
-    app_init(&a, "sphere", &c, &p, sphere_gene_name, NULL, &sa);
+    if (app_init(&a, "sphere", &c, &p, sphere_gene_name, NULL, &sa))
+        return 1;
     add_extra(&a, "eval_delay_us", "%u", sa.delay_us);
     return run_ga(&a, &c, "build/steeropt-sphere");
 }

@@ -1,6 +1,7 @@
 /* steeropt_sweep.c - `steeropt sweep` (METHOD.md 6: many optimisations with
  * different biases): one turning optimisation per radius bias b1, every
  * optimised configuration tested in the double lane change, the trade-off. */
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -22,21 +23,18 @@ typedef struct {
     int n;
 } bias_list;
 
-/* --b1 LIST: 1 .. SWEEP_MAX comma-separated biases in [0, 1]. */
+/* --b1 LIST: 1 .. SWEEP_MAX comma-separated biases in [0, 1], read whole. */
 static int opt_bias_list(const char *prog, const char *opt, const char *val, void *dst)
 {
     bias_list *l = dst;
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", val ? val : "");
-    char *save = NULL;
-    l->n = 0;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (l->n >= SWEEP_MAX || parse_f(opt, tok, 0.0, 1.0, &l->b1[l->n]))
-            return l->n >= SWEEP_MAX ? ms_cli_bad_value(prog, opt, val, "at most 32 biases in [0, 1]") : USAGE_ERR;
-        l->n++;
+    l->n = ms_cli_numbers(val, l->b1, SWEEP_MAX);
+    int ok = l->n >= 1;
+    for (int i = 0; ok && i < l->n; i++)
+        ok = l->b1[i] >= 0.0 && l->b1[i] <= 1.0;
+    if (!ok) {
+        l->n = 0;
+        return ms_cli_bad_value(prog, opt, val, "1 to 32 comma-separated biases in [0, 1]");
     }
-    if (l->n == 0)
-        return ms_cli_bad_value(prog, opt, val, "comma-separated biases in [0, 1]");
     return 0;
 }
 
@@ -218,21 +216,62 @@ int cmd_sweep(int argc, char **argv)
             s->bl.b1[s->bl.n] = 0.3 + 0.1 * s->bl.n;
     if (setup_vehicle(&s->c))
         return USAGE_ERR;
+    ms_turn_opts_default(&s->to);
+    /* everything checked before the first of many runs: the settings of both GAs
+     * on their problems, the vehicle, the output directory (locked for this run) */
+    {
+        ms_prob_turn t;
+        ms_ga_problem p;
+        const char *field = NULL;
+        if (!ms_prob_turn_init(&t, s->c.vehicle, &s->to, MS_TURN_FIT_BIASED, s->bl.b1[0]))
+            return need_4_axles();
+        ms_prob_turn_problem(&t, &p);
+        if (ms_ga_check(&s->c.set, &p, &field) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: setting %s is not allowed for the turning optimisation\n", field);
+            return USAGE_ERR;
+        }
+        if (s->dlc_gens > 0) {
+            ms_prob_dlc d;
+            ms_dlc_opts dop;
+            ms_dlc_opts_default(&dop);
+            double blo, bhi;
+            ms_prob_dlc_b1_range(&dop, &blo, &bhi);
+            ms_ga_settings ds = s->c.set;
+            ds.max_gen = (uint32_t)s->dlc_gens;
+            ds.selection = MS_GA_SEL_FITTEST_HALF;
+            ds.pairing = MS_GA_PAIR_RANDOM;
+            ds.mating = MS_GA_MATE_SINGLE_POINT;
+            ds.mutation = MS_GA_MUT_RESET;
+            if (!ms_prob_dlc_init_ex(&d, s->c.vehicle, &dop, ms_maxangles_original.thesis_mdeg, s->dlc_b1,
+                                     !s->dlc_b1_given, blo, bhi, NULL))
+                return need_4_axles();
+            ms_prob_dlc_problem(&d, &p);
+            if (ms_ga_check(&ds, &p, &field) != MS_GA_OK) {
+                fprintf(stderr, "steeropt: setting %s is not allowed for the lane-change GA (--dlc-gens, %u genes)\n",
+                        field, p.n_genes);
+                return USAGE_ERR;
+            }
+        }
+    }
     const char *dir = s->c.out_dir ? s->c.out_dir : "build/steeropt-sweep";
-    if (make_out_dir(dir))
+    ms_outdir od;
+    if (open_out_dir(&od, "--out", dir, s->c.quiet))
         return 1;
     s->threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
-    if (ms_ga_pool_start(&s->pool, s->threads))
+    if (ms_ga_pool_start(&s->pool, s->threads)) {
+        ms_outdir_close(&od);
         return 1;
+    }
     stop_on_signals();
-    ms_turn_opts_default(&s->to);
     int rc = 0;
     const double t0 = now_s();
     for (int b = 0; b < s->bl.n && rc == 0; b++)
         rc = sweep_bias(s, b);
     ms_ga_pool_stop(&s->pool);
-    if (rc)
+    if (rc) {
+        ms_outdir_close(&od);
         return stop_requested() ? 130 : rc;
+    }
     const ms_ga_settings *set = &s->c.set;
     printf("problem=sweep\nsettings=pop %u, %s, %s, %s, %s, seed %" PRIu64 "\nthreads=%u\nwall_s=%.3f\n",
            set->pop, ms_ga_selection_name(set->selection), ms_ga_pairing_name(set->pairing),
@@ -246,9 +285,15 @@ int cmd_sweep(int argc, char **argv)
                "b1_%.2f_dlc_passed=%d\n",
                b1, s->rad[b], b1, s->slip[b], b1, s->J[b], b1, s->cost[b], b1, s->passed[b]);
     }
-    char path[1100];
-    path_in(path, sizeof path, dir, "sweep.csv");
-    rc |= sweep_csv(s, path);
+    char path[PATH_CAP];
+    if (path_in(path, sizeof path, dir, "sweep.csv")) {
+        ms_outdir_close(&od);
+        return 1;
+    }
+    if (sweep_csv(s, path)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, ms_atomic_strerror(errno));
+        rc = 1;
+    }
     printf("sweep_csv=%s\n", path);
     ms_turn_result orig;
     double ox = NAN, oy = NAN;
@@ -257,12 +302,16 @@ int cmd_sweep(int argc, char **argv)
         oy = orig.max_slip_deg;
         printf("original_radius_mm=%.3f\noriginal_max_slip_deg=%.4f\n", ox, oy);
     }
-    path_in(path, sizeof path, dir, "tradeoff.svg");
+    if (path_in(path, sizeof path, dir, "tradeoff.svg")) {
+        ms_outdir_close(&od);
+        return 1;
+    }
     rc |= sweep_svg(s, path, ox, oy);
     printf("tradeoff_svg=%s\n", path);
     printf("\n%6s %12s %12s %10s %14s\n", "b1", "radius (mm)", "slip (deg)", "J", "DLC cost (mm)");
     for (int b = 0; b < s->bl.n; b++)
         printf("%6.2f %12.1f %12.3f %10.4f %14.1f%s\n", s->bl.b1[b], s->rad[b], s->slip[b], s->J[b], s->cost[b],
                s->passed[b] ? "  pass" : "");
+    ms_outdir_close(&od);
     return rc;
 }

@@ -17,6 +17,7 @@
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
+#include "ms_atomic_file.h"
 #include "steersim.h"
 
 static void turn_help(FILE *f, const void *ctx)
@@ -32,7 +33,10 @@ static void turn_help(FILE *f, const void *ctx)
             "                        -27,-13.7,13.7,27,-23,-8.39,8.39,23\n"
             "  --config FILE         maximum angles from a configuration file (steeropt's best.cfg,\n"
             "                        format in sim/ms_cfgfile.h); instead of --angles\n"
-            "  --speed KMH           target speed, km/h (default 10; allowed 1.8..162)\n"
+            "  --speed KMH           target speed, km/h (default 10; allowed 1.8..162, the model's\n"
+            "                        0.5..45 m/s; a vehicle that spins out, tips over or leaves\n"
+            "                        that range ends the run: not steady, lost_reason=,\n"
+            "                        lost_at_s=, exit 3)\n"
             "  --model NAME          nonlinear (default) or bicycle\n"
             "  --vehicle FILE        vehicle file (data/ref8x8.veh is the built-in one)\n"
             "  --tire FILE           PAC2002 .tir file (overrides the vehicle file's)\n"
@@ -105,6 +109,10 @@ int steersim_turn_main(int argc, char **argv)
                 o.duration_s);
         return 2;
     }
+    /* the outputs are checked before the run: a path that cannot be written fails now */
+    const char *const outs[2] = {csv, svg}, *const out_opt[2] = {"--csv", "--svg"};
+    if (ms_cli_outputs_ok("steersim turn", outs, out_opt, 2))
+        return 2;
     if (vehfile && ms_vehfile_load(vehfile, &vp, err, sizeof err) != 0) {
         fprintf(stderr, "steersim turn: --vehicle: %s\n", err);
         return 2;
