@@ -23,6 +23,10 @@ const ms_steer_params ms_steer_params_default = {
     .aws_fade_start_mps = MS_Q16_KMH_MILLI(20000),
     .aws_fade_end_mps = MS_Q16_KMH_MILLI(40000),
     .aws_hysteresis_mps = MS_Q16_KMH_MILLI(3000),
+    .aws_strategy = MS_AWS_FADE,
+    .aws_inphase_start_mps = 0,
+    .aws_inphase_end_mps = 0,
+    .aws_inphase_gain = 0,
 };
 
 static ms_steer_init_result params_fail(const char **field, const char *name)
@@ -48,6 +52,16 @@ ms_steer_init_result ms_steer_params_validate(const ms_steer_params *par, const 
         return params_fail(field, MS_TEXT("aws_hysteresis_mps"));
     if (par->aws_fade_end_mps <= par->aws_fade_start_mps)
         return params_fail(field, MS_TEXT("aws_fade_end_mps"));
+    if ((unsigned)par->aws_strategy > (unsigned)MS_AWS_LOCKED)
+        return params_fail(field, MS_TEXT("aws_strategy"));
+    if (par->aws_strategy == MS_AWS_PHASE) {
+        if (par->aws_inphase_start_mps < par->aws_fade_end_mps)
+            return params_fail(field, MS_TEXT("aws_inphase_start_mps"));
+        if (par->aws_inphase_end_mps <= par->aws_inphase_start_mps)
+            return params_fail(field, MS_TEXT("aws_inphase_end_mps"));
+        if (par->aws_inphase_gain <= 0 || par->aws_inphase_gain > MS_Q29_ONE)
+            return params_fail(field, MS_TEXT("aws_inphase_gain"));
+    }
     if (field)
         *field = "";
     return MS_STEER_OK;
@@ -120,14 +134,6 @@ ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const m
     return MS_STEER_OK;
 }
 
-void ms_steer_reset(ms_steer *s)
-{
-    for (unsigned a = 0; a < MS_MAX_AXLES; a++)
-        for (unsigned w = 0; w < MS_WHEELS_PER_AXLE; w++)
-            s->angle_rad_[a][w] = 0;
-    s->rear_authority_ = MS_Q29_ONE;
-}
-
 /* Rising-speed authority curve with thresholds lo..hi: 1 below lo, 0 above hi,
  * linear in between (Q29). */
 static ms_q29_t ramp_down(ms_q16_t v, ms_q16_t lo, ms_q16_t hi)
@@ -141,18 +147,46 @@ static ms_q29_t ramp_down(ms_q16_t v, ms_q16_t lo, ms_q16_t hi)
     return r;
 }
 
+/* The strategy's authority curve at |speed| v (Q15.16) with every threshold
+ * lowered by shift (0: the rising branch; the hysteresis: the falling one),
+ * Q2.29, continuous and non-increasing in v.  Validation keeps every
+ * threshold >= shift, so no subtraction leaves the format. */
+static ms_q29_t schedule(const ms_steer_params *p, ms_q16_t v, ms_q16_t shift)
+{
+    if (p->aws_strategy == MS_AWS_LOCKED)
+        return 0;
+    if (p->aws_strategy == MS_AWS_PHASE && v > p->aws_inphase_start_mps - shift) {
+        /* in phase: 0 at the start, -gain from the end on (the fade has ended: start >= fade_end) */
+        const ms_q16_t lo = p->aws_inphase_start_mps - shift, hi = p->aws_inphase_end_mps - shift;
+        if (v >= hi)
+            return -p->aws_inphase_gain;
+        ms_q29_t r;
+        (void)ms_q29_div(v - lo, hi - lo, &r);  /* in (0, 1): never saturates */
+        return -ms_q29_mul_sat(r, p->aws_inphase_gain, NULL);
+    }
+    return ramp_down(v, p->aws_fade_start_mps - shift, p->aws_fade_end_mps - shift);
+}
+
+void ms_steer_reset(ms_steer *s)
+{
+    for (unsigned a = 0; a < MS_MAX_AXLES; a++)
+        for (unsigned w = 0; w < MS_WHEELS_PER_AXLE; w++)
+            s->angle_rad_[a][w] = 0;
+    s->rear_authority_ = schedule(&s->par_, 0, 0);  /* 1 (0 when locked); the first valid speed sets it */
+}
+
 /* Speed-dependent authority of the low-speed-only axles: a play (backlash)
- * operator between the rising curve (fade_start..fade_end) and the falling
- * one (both thresholds lowered by the hysteresis).  The authority only moves
- * when one of the curves pushes it, so it is a continuous function of the
- * speed history: no jump when the speed reverses inside the band. */
+ * operator between the rising curve and the falling one (the same curve with
+ * every threshold lowered by the hysteresis).  The authority only moves when
+ * one of the curves pushes it, so it is a continuous function of the speed
+ * history: no jump when the speed reverses inside a band, none where the
+ * schedule changes from one piece to the next. */
 static void update_authority(ms_steer *s, ms_q16_t speed)
 {
     const ms_steer_params *p = &s->par_;
     ms_q16_t v = speed < 0 ? -speed : speed;  /* |speed| <= speed_max: no overflow */
-    ms_q29_t upper = ramp_down(v, p->aws_fade_start_mps, p->aws_fade_end_mps);
-    ms_q29_t lower = ramp_down(v, p->aws_fade_start_mps - p->aws_hysteresis_mps,
-                               p->aws_fade_end_mps - p->aws_hysteresis_mps);
+    ms_q29_t upper = schedule(p, v, 0);
+    ms_q29_t lower = schedule(p, v, p->aws_hysteresis_mps);
     ms_q29_t a = s->rear_authority_;
     if (a > upper)
         a = upper;

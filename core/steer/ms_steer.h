@@ -39,6 +39,20 @@ typedef enum {
 #define MS_ST_REAR_FADED      0x0080u  /* low-speed-only axles not at full authority */
 #define MS_ST_BAD_INPUT       0x0100u  /* in == NULL, unknown mode or demand kind */
 
+/* The steering strategy: how the authority a(v) of the low-speed-only (rear)
+ * axles follows the speed v (docs/steering.md, "Steering strategies").  The
+ * rear axles' inner angle is a times their low-speed (counter-phase) angle, so
+ * a < 0 steers them in phase with the front.  Every schedule is continuous and
+ * non-increasing in v, and the falling-speed branch is the same curve with
+ * every threshold lowered by aws_hysteresis_mps (a play operator between the
+ * two: no jump at any transition speed). */
+typedef enum {
+    MS_AWS_FADE = 0,    /* a = 1 up to aws_fade_start, linear to 0 at aws_fade_end, 0 above (the default) */
+    MS_AWS_PHASE = 1,   /* as FADE up to aws_inphase_start (>= fade_end), then linear to -aws_inphase_gain at
+                         * aws_inphase_end and held there: counter-phase at low speed, in phase above */
+    MS_AWS_LOCKED = 2   /* a = 0 at every speed: the rear axles never steer (the fade speeds are not used) */
+} ms_aws_strategy;
+
 typedef struct {
     uint32_t step_us;              /* fixed step length, > 0 */
     uint32_t demand_timeout_us;    /* demand older than this -> safe state */
@@ -47,6 +61,13 @@ typedef struct {
     ms_q16_t aws_fade_start_mps;   /* rear authority 1 up to here (rising speed) */
     ms_q16_t aws_fade_end_mps;     /* rear authority 0 from here (rising speed) */
     ms_q16_t aws_hysteresis_mps;   /* falling speed uses the thresholds shifted down by this */
+    /* The strategy (zero = MS_AWS_FADE, today's schedule: a zero-initialised
+     * tail of this struct reproduces it exactly).  The in-phase fields are
+     * read by MS_AWS_PHASE only. */
+    ms_aws_strategy aws_strategy;
+    ms_q16_t aws_inphase_start_mps;/* Q15.16 m/s: in-phase ramp from 0 starts here (rising speed) */
+    ms_q16_t aws_inphase_end_mps;  /* Q15.16 m/s: authority -aws_inphase_gain from here (rising speed) */
+    ms_q29_t aws_inphase_gain;     /* Q2.29 in (0, 1]: in-phase rear angle / counter-phase rear angle */
 } ms_steer_params;
 
 typedef struct {
@@ -61,7 +82,7 @@ typedef struct {
 
 typedef struct {
     ms_q29_t angle_rad[MS_MAX_AXLES][MS_WHEELS_PER_AXLE];  /* command per wheel, ISO sign */
-    ms_q29_t rear_authority;       /* blend factor of the low-speed-only axles, [0, 1] */
+    ms_q29_t rear_authority;       /* blend factor of the low-speed-only axles, [-aws_inphase_gain, 1] */
     uint32_t status;               /* MS_ST_* */
 } ms_steer_output;
 
@@ -94,7 +115,9 @@ typedef enum {
 /* Check params alone (not the cfg-dependent slew resolution); on error *field
  * (if non-NULL) names the bad field.  Rules: step_us in 1..1e6; both timeouts
  * in step_us..2^31-1; speed_max_mps > 0; 0 <= aws_hysteresis_mps <=
- * aws_fade_start_mps < aws_fade_end_mps. */
+ * aws_fade_start_mps < aws_fade_end_mps; aws_strategy one of MS_AWS_*; for
+ * MS_AWS_PHASE also aws_fade_end_mps <= aws_inphase_start_mps <
+ * aws_inphase_end_mps and 0 < aws_inphase_gain <= 1. */
 ms_steer_init_result ms_steer_params_validate(const ms_steer_params *par, const char **field);
 
 /* Validate cfg and params and put the core in its reset state (all wheels 0).
@@ -102,7 +125,8 @@ ms_steer_init_result ms_steer_params_validate(const ms_steer_params *par, const 
  * one Q2.29 LSB per step (the wheel could never move). */
 ms_steer_init_result ms_steer_init(ms_steer *s, const ms_steer_cfg *cfg, const ms_steer_params *par);
 
-/* Return to the reset state (all wheels 0) keeping configuration and params. */
+/* Return to the reset state (all wheels 0, the rear authority of the strategy
+ * at standstill: 1, or 0 when locked) keeping configuration and params. */
 void ms_steer_reset(ms_steer *s);
 
 /* The freshness rule of every input: a value time-stamped t_us is fresh at
@@ -139,7 +163,8 @@ static inline ms_q29_t ms_steer_angle(const ms_steer *s, unsigned axle, unsigned
     return s->angle_rad_[axle][side];
 }
 
-/* The rear (low-speed-only) axles' authority after the last step, Q2.29 in [0, 1]. */
+/* The rear (low-speed-only) axles' authority after the last step, Q2.29 in
+ * [-aws_inphase_gain, 1] (negative: in phase with the front). */
 static inline ms_q29_t ms_steer_rear_authority(const ms_steer *s) { return s->rear_authority_; }
 
 /* The largest change of wheel [axle][side]'s command in one step (its slew
@@ -170,7 +195,8 @@ bool ms_steer_speed_in_range(const ms_steer *s, ms_q16_t speed_mps);
 const char *ms_steer_status_bit_name(uint32_t bit);
 
 /* Defaults for the reference 8x8: 10 ms step, 50 ms timeouts, speed_max
- * 120 km/h, rear axles fade out from 20 to 40 km/h (3 km/h hysteresis). */
+ * 120 km/h, rear axles fade out from 20 to 40 km/h (3 km/h hysteresis;
+ * MS_AWS_FADE, in-phase fields 0). */
 extern const ms_steer_params ms_steer_params_default;
 
 #endif

@@ -77,4 +77,57 @@ static inline void tl_random_cfg(tl_rng *r, ms_steer_cfg *c, int symmetric, int 
     }
 }
 
+/* A random valid steering strategy on top of *p (the other fields kept): fade
+ * (random speeds), counter- to in-phase (random speeds and gain) or locked,
+ * each with a random hysteresis.  Speeds within 0..110 km/h. */
+static inline void tl_random_strategy(tl_rng *r, ms_steer_params *p)
+{
+    const int kind = tl_range(r, 0, 2);
+    const int32_t s1 = tl_range(r, 0, 40000), s2 = s1 + tl_range(r, 500, 30000);
+    p->aws_strategy = (ms_aws_strategy)kind;
+    p->aws_fade_start_mps = MS_Q16_KMH_MILLI(s1);
+    p->aws_fade_end_mps = MS_Q16_KMH_MILLI(s2);
+    p->aws_hysteresis_mps = MS_Q16_KMH_MILLI(tl_range(r, 0, s1 < 5000 ? s1 : 5000));
+    if (kind == MS_AWS_PHASE) {
+        const int32_t s3 = s2 + tl_range(r, 0, 10000), s4 = s3 + tl_range(r, 500, 30000);
+        p->aws_inphase_start_mps = MS_Q16_KMH_MILLI(s3);
+        p->aws_inphase_end_mps = MS_Q16_KMH_MILLI(s4);
+        p->aws_inphase_gain = (ms_q29_t)((int64_t)MS_Q29_ONE * tl_range(r, 1, 1000) / 1000);
+    } else {
+        p->aws_inphase_start_mps = p->aws_inphase_end_mps = 0;
+        p->aws_inphase_gain = 0;
+    }
+}
+
+/* The strategy's authority curve in double precision at v (m/s) with every
+ * threshold lowered by shift (m/s): the reference the core is checked against. */
+static inline double tl_schedule(const ms_steer_params *p, double v, double shift)
+{
+    if (p->aws_strategy == MS_AWS_LOCKED)
+        return 0.0;
+    const double f1 = p->aws_fade_start_mps / TL_Q16 - shift, f2 = p->aws_fade_end_mps / TL_Q16 - shift;
+    if (p->aws_strategy == MS_AWS_PHASE) {
+        const double i1 = p->aws_inphase_start_mps / TL_Q16 - shift, i2 = p->aws_inphase_end_mps / TL_Q16 - shift;
+        const double g = p->aws_inphase_gain / TL_Q29;
+        if (v > i1)
+            return v >= i2 ? -g : -g * (v - i1) / (i2 - i1);
+    }
+    return v <= f1 ? 1.0 : v >= f2 ? 0.0 : (f2 - v) / (f2 - f1);
+}
+
+/* The steepest slope of the strategy's curve, |da/dv| in 1/(m/s) (0 when locked). */
+static inline double tl_schedule_slope(const ms_steer_params *p)
+{
+    if (p->aws_strategy == MS_AWS_LOCKED)
+        return 0.0;
+    double s = 1.0 / ((p->aws_fade_end_mps - p->aws_fade_start_mps) / TL_Q16);
+    if (p->aws_strategy == MS_AWS_PHASE) {
+        const double g = p->aws_inphase_gain / TL_Q29;
+        const double si = g / ((p->aws_inphase_end_mps - p->aws_inphase_start_mps) / TL_Q16);
+        if (si > s)
+            s = si;
+    }
+    return s;
+}
+
 #endif

@@ -75,7 +75,31 @@ static void test_init_and_params(void)
     BAD_PARAM(p.aws_hysteresis_mps = -1, "aws_hysteresis_mps");
     BAD_PARAM(p.aws_hysteresis_mps = p.aws_fade_start_mps + 1, "aws_hysteresis_mps");
     BAD_PARAM(p.aws_fade_end_mps = p.aws_fade_start_mps, "aws_fade_end_mps");
+    BAD_PARAM(p.aws_strategy = (ms_aws_strategy)3, "aws_strategy");
+    /* counter- to in-phase: the in-phase ramp after the fade, a gain in (0, 1] */
+#define PHASE_OK (p.aws_strategy = MS_AWS_PHASE, p.aws_inphase_start_mps = p.aws_fade_end_mps, \
+                  p.aws_inphase_end_mps = tl_kmh(60), p.aws_inphase_gain = MS_Q29_ONE / 4)
+    BAD_PARAM((PHASE_OK, p.aws_inphase_start_mps = p.aws_fade_end_mps - 1), "aws_inphase_start_mps");
+    BAD_PARAM((PHASE_OK, p.aws_inphase_end_mps = p.aws_inphase_start_mps), "aws_inphase_end_mps");
+    BAD_PARAM((PHASE_OK, p.aws_inphase_gain = 0), "aws_inphase_gain");
+    BAD_PARAM((PHASE_OK, p.aws_inphase_gain = -1), "aws_inphase_gain");
+    BAD_PARAM((PHASE_OK, p.aws_inphase_gain = MS_Q29_ONE + 1), "aws_inphase_gain");
+    p = ms_steer_params_default;
+    PHASE_OK;
+    MS_CHECK_EQ_INT(ms_steer_params_validate(&p, &field), MS_STEER_OK);
+    p.aws_inphase_gain = MS_Q29_ONE;   /* the limits themselves are allowed */
+    MS_CHECK_EQ_INT(ms_steer_params_validate(&p, &field), MS_STEER_OK);
+    /* the in-phase fields are not read by the other strategies */
+    p.aws_strategy = MS_AWS_LOCKED;
+    p.aws_inphase_gain = -5;
+    MS_CHECK_EQ_INT(ms_steer_params_validate(&p, &field), MS_STEER_OK);
+#undef PHASE_OK
 #undef BAD_PARAM
+    /* the default is today's fade with a zero in-phase tail */
+    MS_CHECK_EQ_INT(ms_steer_params_default.aws_strategy, MS_AWS_FADE);
+    MS_CHECK_EQ_INT(ms_steer_params_default.aws_inphase_start_mps, 0);
+    MS_CHECK_EQ_INT(ms_steer_params_default.aws_inphase_end_mps, 0);
+    MS_CHECK_EQ_INT(ms_steer_params_default.aws_inphase_gain, 0);
     MS_CHECK_EQ_INT(ms_steer_params_validate(NULL, &field), MS_STEER_E_PARAMS);
 
     /* A bad configuration, and a failed init leaves the state untouched. */
@@ -328,11 +352,14 @@ static void test_mirror_symmetry(void)
     for (int n = 0; n < 100; n++) {
         ms_steer_cfg c;
         tl_random_cfg(&r, &c, 1, 45);
+        ms_steer_params p = ms_steer_params_default;
+        if (n % 2)
+            tl_random_strategy(&r, &p);  /* every strategy mirrors too */
         ms_steer a, b;
-        MS_CHECK_EQ_INT(ms_steer_init(&a, &c, &ms_steer_params_default), MS_STEER_OK);
-        MS_CHECK_EQ_INT(ms_steer_init(&b, &c, &ms_steer_params_default), MS_STEER_OK);
+        MS_CHECK_EQ_INT(ms_steer_init(&a, &c, &p), MS_STEER_OK);
+        MS_CHECK_EQ_INT(ms_steer_init(&b, &c, &p), MS_STEER_OK);
         ms_steer_input in = input(MS_DEMAND_FRACTION, 0, 10, MS_MAP_LINEAR, 0);
-        double kmh = 10;
+        double kmh = (n % 2) ? tl_range(&r, 0, 100) : 10;
         for (uint32_t k = 0; k < 2000; k++) {
             uint32_t now = k * 10000u;
             if (k % 400 == 0) {
@@ -345,7 +372,7 @@ static void test_mirror_symmetry(void)
                 in.demand = (ms_q29_t)((int64_t)lim * tl_range(&r, -1100, 1100) / 1000);
             kmh += tl_range(&r, -100, 100) / 100.0;
             if (kmh < 0) kmh = 0;
-            if (kmh > 60) kmh = 60;
+            if (kmh > ((n % 2) ? 110 : 60)) kmh = (n % 2) ? 110 : 60;
             in.speed_mps = tl_kmh(kmh);
             in.speed_time_us = now;
             if (tl_next(&r) % 300 != 0) /* sometimes a stale demand */
@@ -377,7 +404,8 @@ static void test_limits_property(void)
 {
     tl_rng r = { 20261212u };
     const long total = 1000000;
-    long steps = 0, safe_steps = 0, rate_steps = 0, sat_steps = 0;
+    long steps = 0, safe_steps = 0, rate_steps = 0, sat_steps = 0, strategies[3] = { 0, 0, 0 };
+    double worst_da_excess = 0.0;
     while (steps < total) {
         ms_steer_cfg c;
         tl_random_cfg(&r, &c, 0, 60);
@@ -385,11 +413,16 @@ static void test_limits_property(void)
         p.step_us = (uint32_t)tl_range(&r, 1000, 20000);
         p.demand_timeout_us = p.step_us * (uint32_t)tl_range(&r, 1, 6);
         p.speed_timeout_us = p.step_us * (uint32_t)tl_range(&r, 1, 6);
+        tl_random_strategy(&r, &p);
+        strategies[p.aws_strategy]++;
+        const double slope = tl_schedule_slope(&p);
         ms_steer s;
         if (ms_steer_init(&s, &c, &p) != MS_STEER_OK) {
             MS_CHECK_MSG(0, "random config rejected");
             return;
         }
+        ms_q29_t prev_auth = ms_steer_rear_authority(&s);
+        double prev_v = -1.0;   /* |speed| of the last step that updated the authority (m/s) */
         ms_steer_input in = input(MS_DEMAND_FRACTION, 0, 10, MS_MAP_LINEAR, 0);
         ms_q29_t prev[MS_MAX_AXLES][2] = { { 0 } };
         double kmh = tl_range(&r, 0, 100);
@@ -456,11 +489,36 @@ static void test_limits_property(void)
                     prev[a][w] = v;
                 }
             }
-            MS_CHECK(o.rear_authority >= 0 && o.rear_authority <= MS_Q29_ONE);
+            const ms_q29_t amin = p.aws_strategy == MS_AWS_PHASE ? -p.aws_inphase_gain : 0;
+            MS_CHECK(o.rear_authority >= amin && o.rear_authority <= MS_Q29_ONE);
+            if (p.aws_strategy == MS_AWS_LOCKED)
+                MS_CHECK_EQ_INT(o.rear_authority, 0);
+            /* No jump at any transition speed: between two steps that update it the
+             * authority moves by at most the schedule's steepest slope times the change
+             * of |speed| (plus rounding); in the safe state it holds. */
+            if (st & MS_ST_SAFE) {
+                MS_CHECK_EQ_INT(o.rear_authority, prev_auth);
+            } else {
+                const double v = fabs(in.speed_mps / TL_Q16);
+                if (prev_v >= 0.0) {
+                    const double da = fabs((double)o.rear_authority - prev_auth) / TL_Q29;
+                    const double excess = da - slope * fabs(v - prev_v);
+                    if (excess > worst_da_excess)
+                        worst_da_excess = excess;
+                    MS_CHECK_MSG(excess <= 8.0 / TL_Q29, "authority moved %.9f for |v| %.4f -> %.4f m/s (slope %.4f)",
+                                 da, prev_v, v, slope);
+                }
+                prev_v = v;
+            }
+            prev_auth = o.rear_authority;
             if (ms_t.failed)
                 return;
         }
     }
+    MS_CHECK(strategies[0] > 10 && strategies[1] > 10 && strategies[2] > 10);
+    printf("metric property_strategies_fade_phase_locked=%ld,%ld,%ld\n"
+           "metric property_authority_excess_over_slope=%.3g\n", strategies[0], strategies[1], strategies[2],
+           worst_da_excess);
     /* The property is only meaningful if the random inputs reached the limits. */
     MS_CHECK(safe_steps > 1000 && rate_steps > 1000);
     printf("metric property_steps=%ld\nmetric property_safe_steps=%ld\nmetric property_rate_limited_steps=%ld\n"
@@ -548,6 +606,182 @@ static void test_aws_blend(void)
     step_at(&s, input(MS_DEMAND_FRACTION, MS_Q29_ONE, -50, MS_MAP_LINEAR, 0), now += 10000, &o);
     MS_CHECK_EQ_INT(o.rear_authority, 0);
     printf("metric aws_max_rear_change_rad_per_0.01kmh=%.3g\n", worst_jump);
+}
+
+/* The other strategies.  Counter- to in-phase (fade 20 -> 40 km/h, in phase from
+ * 50 km/h to a quarter of the counter-phase angle at 70 km/h, 3 km/h of
+ * hysteresis): the authority follows the rising curve up, the curve lowered by
+ * the hysteresis down, holds in between, crosses 0 without a jump and makes
+ * the rear axles steer with the front (same sign) above 50 km/h, in both
+ * mappings and both directions; nothing moves faster than the steepest slope
+ * of the schedule allows (slew limits that never bind).  Locked: the rear
+ * axles stay at 0 at every speed and the status says they are faded. */
+static void test_aws_strategies(void)
+{
+    ms_steer_cfg c = fast_cfg(&ms_cfg_original);
+    ms_steer_params p = ms_steer_params_default;
+    p.aws_strategy = MS_AWS_PHASE;
+    p.aws_inphase_start_mps = tl_kmh(50);
+    p.aws_inphase_end_mps = tl_kmh(70);
+    p.aws_inphase_gain = MS_Q29_ONE / 4;
+    ms_steer s;
+    MS_CHECK_EQ_INT(ms_steer_init(&s, &c, &p), MS_STEER_OK);
+    MS_CHECK_EQ_INT(ms_steer_rear_authority(&s), MS_Q29_ONE);
+    const double slope = tl_schedule_slope(&p), hyst = p.aws_hysteresis_mps / TL_Q16;
+    MS_CHECK_NEAR(slope / 3.6, 1.0 / 20.0, 1e-6);   /* the fade's 1 per 20 km/h is the steeper */
+    ms_steer_output o, prev;
+    uint32_t now = 0;
+    double kmh = 0;
+    const double dv = 0.01;
+    for (int map = 0; map < 2; map++) {
+        ms_steer_reset(&s);
+        kmh = 0;
+        const ms_mapping m = map ? MS_MAP_ACKERMANN : MS_MAP_LINEAR;
+        const ms_q29_t dem = map ? MS_Q29_ONE / 2 : -MS_Q29_ONE / 2;  /* left, then right */
+        step_at(&s, input(MS_DEMAND_FRACTION, dem, 0, m, 0), now += 10000, &prev);
+        double worst = 0;
+        int crossed = 0;
+        /* 0 -> 100 -> 45 -> 60 -> 0 km/h */
+        const double leg_end[] = { 100, 45, 60, 0 };
+        for (int leg = 0; leg < 4; leg++) {
+            const double dir = leg_end[leg] > kmh ? 1 : -1;
+            while ((dir > 0 && kmh < leg_end[leg] - 1e-9) || (dir < 0 && kmh > leg_end[leg] + 1e-9)) {
+                kmh += dir * dv;
+                const uint32_t st = step_at(&s, input(MS_DEMAND_FRACTION, dem, kmh, m, 0), now += 10000, &o);
+                MS_CHECK_EQ_INT(st & (MS_ST_SAFE | MS_ST_RATE_LIMITED), 0);
+                const double a = o.rear_authority / TL_Q29, v = kmh / 3.6;
+                const double up = tl_schedule(&p, v, 0), down = tl_schedule(&p, v, hyst);
+                MS_CHECK_MSG(a <= up + 2e-5 && a >= down - 2e-5, "authority %.6f outside [%.6f, %.6f] at %.2f km/h",
+                             a, down, up, kmh);
+                if (leg == 0)
+                    MS_CHECK_NEAR(a, up, 2e-5);
+                if (leg == 3 && kmh < 45 - 3 - 0.05)   /* below the held region: the lower curve */
+                    MS_CHECK_NEAR(a, down, 2e-5);
+                const double da = fabs((double)o.rear_authority - prev.rear_authority) / TL_Q29;
+                MS_CHECK_MSG(da <= slope * dv / 3.6 * 1.01 + 4 / TL_Q29, "authority jumped by %.6g at %.2f km/h", da, kmh);
+                for (int ax = 2; ax < 4; ax++)
+                    for (int w = 0; w < 2; w++) {
+                        const double dw = fabs((double)o.angle_rad[ax][w] - prev.angle_rad[ax][w]) / TL_Q29;
+                        const double bound = fabs(tl_rad(c.axle[ax].max_inner_rad)) * slope * dv / 3.6 * 1.01 + 8 / TL_Q29;
+                        if (dw > worst)
+                            worst = dw;
+                        MS_CHECK_MSG(dw <= bound, "rear wheel jumped %.3g rad at %.2f km/h", dw, kmh);
+                    }
+                /* the rear axles' sign: against the front below the crossing, with it above */
+                const int front = o.angle_rad[0][0] > 0 ? 1 : -1;
+                for (int ax = 2; ax < 4; ax++)
+                    for (int w = 0; w < 2; w++) {
+                        const ms_q29_t rw = o.angle_rad[ax][w];
+                        if (a > 1e-6)
+                            MS_CHECK_MSG((rw > 0 ? 1 : -1) == -front, "axle %d not counter-phase at %.2f km/h", ax + 1, kmh);
+                        else if (a < -1e-6)
+                            MS_CHECK_MSG((rw > 0 ? 1 : -1) == front, "axle %d not in phase at %.2f km/h", ax + 1, kmh);
+                        else
+                            MS_CHECK(abs(rw) <= 8);
+                    }
+                if (a < -1e-6)
+                    crossed = 1;
+                MS_CHECK_EQ_INT(!!(st & MS_ST_REAR_FADED), o.rear_authority < MS_Q29_ONE);
+                /* the fronts never follow the schedule */
+                MS_CHECK_EQ_INT(o.angle_rad[0][0], prev.angle_rad[0][0]);
+                prev = o;
+            }
+            if (leg == 0) {   /* 100 km/h: a quarter of the counter-phase angle, in phase */
+                MS_CHECK_EQ_INT(o.rear_authority, -MS_Q29_ONE / 4);
+                if (m == MS_MAP_LINEAR) {   /* right turn: every wheel demand x its maximum x authority */
+                    MS_CHECK_EQ_INT(o.angle_rad[3][MS_LEFT],
+                                    -ms_q29_mul_sat(ms_q29_mul_sat(MS_Q29_ONE / 2, c.axle[3].max_outer_rad, NULL),
+                                                    -MS_Q29_ONE / 4, NULL));
+                }
+            }
+        }
+        MS_CHECK(crossed);
+        MS_CHECK_EQ_INT(o.rear_authority, MS_Q29_ONE);  /* back at 0 km/h: full counter-phase */
+        printf("metric aws_phase_max_rear_change_rad_per_0.01kmh_%s=%.3g\n", map ? "ackermann" : "linear", worst);
+    }
+    /* Falling from 100 to 45 km/h: on the lower curve, (45 + 3 - 50) / 20 ... = 0 there (in [40, 50] km/h
+     * the curve is 0); rising again to 52 km/h holds 0 until the upper curve leaves 0 at 50 km/h. */
+    ms_steer_reset(&s);
+    ms_steer_input b = input(MS_DEMAND_FRACTION, MS_Q29_ONE, 0, MS_MAP_LINEAR, 0);
+    for (int v2 = 200; v2 >= 120; v2--) { /* 100 -> 60 km/h in 0.5 km/h steps */
+        b.speed_mps = tl_kmh(v2 * 0.5);
+        step_at(&s, b, now += 10000, &o);
+    }
+    /* lower curve at 60 km/h: the in-phase ramp lowered by 3 km/h, -(60 + 3 - 50)/20 / 4 */
+    MS_CHECK_NEAR(o.rear_authority / TL_Q29, -0.25 * 13.0 / 20.0, 2e-5);
+    b.speed_mps = tl_kmh(61.0);   /* inside the band: holds */
+    step_at(&s, b, now += 10000, &o);
+    MS_CHECK_NEAR(o.rear_authority / TL_Q29, -0.25 * 13.0 / 20.0, 2e-5);
+    b.speed_mps = tl_kmh(64.0);   /* the upper curve takes it on: -(64 - 50)/20 / 4 */
+    step_at(&s, b, now += 10000, &o);
+    MS_CHECK_NEAR(o.rear_authority / TL_Q29, -0.25 * 14.0 / 20.0, 2e-5);
+
+    /* Locked: the rear axles never steer, at any speed; the fronts as before. */
+    p = ms_steer_params_default;
+    p.aws_strategy = MS_AWS_LOCKED;
+    MS_CHECK_EQ_INT(ms_steer_init(&s, &c, &p), MS_STEER_OK);
+    MS_CHECK_EQ_INT(ms_steer_rear_authority(&s), 0);
+    ms_steer f;
+    MS_CHECK_EQ_INT(ms_steer_init(&f, &c, &ms_steer_params_default), MS_STEER_OK);
+    for (int k = 0; k <= 1000; k++) {
+        const double v = k * 0.1;
+        ms_steer_output of;
+        const uint32_t st = step_at(&s, input(MS_DEMAND_FRACTION, MS_Q29_ONE, v, MS_MAP_ACKERMANN, 0), now += 10000, &o);
+        step_at(&f, input(MS_DEMAND_FRACTION, MS_Q29_ONE, v, MS_MAP_ACKERMANN, 0), now, &of);
+        MS_CHECK_EQ_INT(o.rear_authority, 0);
+        MS_CHECK(st & MS_ST_REAR_FADED);
+        for (int w = 0; w < 2; w++) {
+            MS_CHECK_EQ_INT(o.angle_rad[2][w], 0);
+            MS_CHECK_EQ_INT(o.angle_rad[3][w], 0);
+            MS_CHECK_EQ_INT(o.angle_rad[0][w], of.angle_rad[0][w]);
+            MS_CHECK_EQ_INT(o.angle_rad[1][w], of.angle_rad[1][w]);
+        }
+        if (ms_t.failed)
+            return;
+    }
+}
+
+/* Any strategy with the default (binding) slew limits: a speed step from 10 to
+ * 80 km/h and back moves every wheel by at most its slew limit per step; the
+ * counter- to in-phase strategy takes the 27 deg rear wheel through 0 to its
+ * in-phase angle (a quarter of 23 deg on the now outer side) at 40 deg/s. */
+static void test_aws_strategy_no_jump(void)
+{
+    for (int kind = 0; kind < 3; kind++) {
+        ms_steer_params p = ms_steer_params_default;
+        p.aws_strategy = (ms_aws_strategy)kind;
+        if (kind == MS_AWS_PHASE) {
+            p.aws_inphase_start_mps = tl_kmh(50);
+            p.aws_inphase_end_mps = tl_kmh(70);
+            p.aws_inphase_gain = MS_Q29_ONE / 4;
+        }
+        ms_steer s;
+        MS_CHECK_EQ_INT(ms_steer_init(&s, &ms_cfg_original, &p), MS_STEER_OK);
+        ms_steer_output o, prev;
+        uint32_t now = 0;
+        for (int k = 0; k < 200; k++)
+            step_at(&s, input(MS_DEMAND_FRACTION, MS_Q29_ONE, 10, MS_MAP_LINEAR, 0), now += 10000, &prev);
+        MS_CHECK_EQ_INT(prev.angle_rad[3][0], kind == MS_AWS_LOCKED ? 0 : ms_cfg_original.axle[3].max_inner_rad);
+        for (int leg = 0; leg < 2; leg++) {
+            const double kmh = leg ? 10 : 80;
+            for (int k = 0; k < 200; k++) {
+                step_at(&s, input(MS_DEMAND_FRACTION, MS_Q29_ONE, kmh, MS_MAP_LINEAR, 0), now += 10000, &o);
+                for (int a = 0; a < 4; a++)
+                    for (int w = 0; w < 2; w++)
+                        MS_CHECK(abs(o.angle_rad[a][w] - prev.angle_rad[a][w]) <=
+                                 ms_steer_slew_step(&s, (unsigned)a, (unsigned)w));
+                prev = o;
+            }
+            if (leg == 0) {
+                const ms_q29_t want = kind == MS_AWS_PHASE
+                    ? ms_q29_mul_sat(ms_cfg_original.axle[3].max_inner_rad, -MS_Q29_ONE / 4, NULL) : 0;
+                MS_CHECK_EQ_INT(o.angle_rad[3][0], want);   /* linear: demand 1 x max x authority */
+                MS_CHECK(kind != MS_AWS_PHASE || o.angle_rad[3][0] > 0);
+            } else {
+                MS_CHECK_EQ_INT(o.angle_rad[3][0], kind == MS_AWS_LOCKED ? 0 : ms_cfg_original.axle[3].max_inner_rad);
+            }
+        }
+    }
 }
 
 /* With the default (binding) slew limits, a step change of speed across the
@@ -803,6 +1037,8 @@ int main(void)
     MS_RUN(test_limits_property);
     MS_RUN(test_aws_blend);
     MS_RUN(test_aws_no_jump_default_limits);
+    MS_RUN(test_aws_strategies);
+    MS_RUN(test_aws_strategy_no_jump);
     MS_RUN(test_timeout_and_safe_state);
     MS_RUN(test_unsteered_axle);
     MS_RUN(test_range_predicates);

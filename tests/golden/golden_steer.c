@@ -12,7 +12,8 @@
 
 #include "ms_steer.h"
 
-#define N_CFG 7
+#define N_CFG 7         /* the table before the steering strategies: its lines never change */
+#define N_CFG_ALL 11    /* then the strategies: counter- to in-phase, locked, other fade speeds */
 #define N_STEPS 220
 
 typedef struct {
@@ -142,6 +143,49 @@ static void random_cfg(grng *r, ms_steer_cfg *c, ms_steer_params *p, unsigned n_
     p->speed_timeout_us = p->step_us * (uint32_t)grange(r, 2, 6);
 }
 
+/* The strategy configurations (ids N_CFG..N_CFG_ALL-1), drawn after every
+ * earlier one so the earlier lines stay as they were: the reference 8x8
+ * counter- to in-phase (fade 20 -> 40 km/h, in phase 50 -> 70 km/h to a
+ * quarter), a random 6-axle one with a random in-phase schedule, the
+ * reference locked, a random 4-axle one fading from 5 to 15 km/h. */
+static void strategy_cfg(grng *r, unsigned id, ms_steer_cfg *c, ms_steer_params *p)
+{
+    switch (id - N_CFG) {
+    case 0:
+        *c = ms_cfg_original;
+        *p = ms_steer_params_default;
+        p->aws_strategy = MS_AWS_PHASE;
+        p->aws_inphase_start_mps = MS_Q16_KMH_MILLI(50000);
+        p->aws_inphase_end_mps = MS_Q16_KMH_MILLI(70000);
+        p->aws_inphase_gain = MS_Q29_ONE / 4;
+        break;
+    case 1: {
+        random_cfg(r, c, p, 6);
+        const int32_t s1 = grange(r, 5000, 30000), s2 = s1 + grange(r, 2000, 20000);
+        const int32_t s3 = s2 + grange(r, 0, 10000), s4 = s3 + grange(r, 2000, 30000);
+        p->aws_strategy = MS_AWS_PHASE;
+        p->aws_fade_start_mps = MS_Q16_KMH_MILLI(s1);
+        p->aws_fade_end_mps = MS_Q16_KMH_MILLI(s2);
+        p->aws_hysteresis_mps = MS_Q16_KMH_MILLI(grange(r, 0, 4000));
+        p->aws_inphase_start_mps = MS_Q16_KMH_MILLI(s3);
+        p->aws_inphase_end_mps = MS_Q16_KMH_MILLI(s4);
+        p->aws_inphase_gain = (ms_q29_t)((int64_t)MS_Q29_ONE * grange(r, 50, 1000) / 1000);
+        break;
+    }
+    case 2:
+        *c = ms_cfg_original;
+        *p = ms_steer_params_default;
+        p->aws_strategy = MS_AWS_LOCKED;
+        break;
+    default:
+        random_cfg(r, c, p, 4);
+        p->aws_fade_start_mps = MS_Q16_KMH_MILLI(5000);
+        p->aws_fade_end_mps = MS_Q16_KMH_MILLI(15000);
+        p->aws_hysteresis_mps = MS_Q16_KMH_MILLI(2000);
+        break;
+    }
+}
+
 static void emit_cfg(sink_t *k, line_t *l, unsigned id, const ms_steer_cfg *c, const ms_steer_params *p)
 {
     put_s(l, "cfg ");
@@ -162,6 +206,17 @@ static void emit_cfg(sink_t *k, line_t *l, unsigned id, const ms_steer_cfg *c, c
     put_i(l, p->aws_fade_end_mps);
     put_c(l, ',');
     put_i(l, p->aws_hysteresis_mps);
+    if (p->aws_strategy != MS_AWS_FADE || p->aws_inphase_start_mps || p->aws_inphase_end_mps || p->aws_inphase_gain) {
+        /* only the strategy configurations: the earlier lines keep their form */
+        put_s(l, " aws=");
+        put_u(l, (uint32_t)p->aws_strategy);
+        put_c(l, ',');
+        put_i(l, p->aws_inphase_start_mps);
+        put_c(l, ',');
+        put_i(l, p->aws_inphase_end_mps);
+        put_c(l, ',');
+        put_i(l, p->aws_inphase_gain);
+    }
     for (unsigned a = 0; a < c->n_axles; a++) {
         const ms_axle_cfg *ax = &c->axle[a];
         put_s(l, " axle=");
@@ -289,10 +344,12 @@ static void emit_step(sink_t *k, line_t *l, unsigned id, unsigned step, uint32_t
 static void run_scenarios(const ms_golden_steer_visitor *v)
 {
     grng r = { 0x5EEDu };
-    for (unsigned id = 0; id < N_CFG; id++) {
+    for (unsigned id = 0; id < N_CFG_ALL; id++) {
         ms_steer_cfg c;
         ms_steer_params p;
-        if (id == 0u) {
+        if (id >= N_CFG) {
+            strategy_cfg(&r, id, &c, &p);
+        } else if (id == 0u) {
             c = ms_cfg_original;
             p = ms_steer_params_default;
         } else {

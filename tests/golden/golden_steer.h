@@ -12,6 +12,7 @@
  * Line formats (fields separated by one space):
  *   golden_steer v1                                     header
  *   cfg <id> n=<axles> step_us=<> dto=<> sto=<> vmax=<> fade=<start>,<end>,<hyst>
+ *       [aws=<strategy>,<inphase_start>,<inphase_end>,<inphase_gain>]   (a strategy other than the fade)
  *       axle=<x_mm>,<track_mm>,<steered>,<lso>,<max_in>,<max_out>,<mechL>,<mechR>,<slewL>,<slewR> ...
  *   v <id> <k> <now_us> <kind> <demand> <demand_time_us> <speed_valid> <speed_mps>
  *       <speed_time_us> <mapping> : <status_hex> <rear_authority> <angle L1> <angle R1> ...
