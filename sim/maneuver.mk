@@ -1,6 +1,8 @@
 # Maneuvers (issue 4): DLC/SLC course and cost, eq. 5.1, the lane-change runner,
 # the SVG writer and the maneuver plots.  Owned by the maneuver work.
 SIM_SRCS += sim/ms_course.c sim/ms_lanefn.c sim/ms_svg.c sim/ms_dlc.c sim/ms_plots.c
+# The yaw-rate overshoot against the bicycle steady state (steeropt strategies).
+SIM_SRCS += sim/ms_yawref.c
 
 # The pure tests link only the objects they test, so they build while others'
 # parts of libmssim are in progress.
@@ -28,4 +30,7 @@ $(BUILD)/tests/test_plots: $(call obj,tests/maneuver/test_plots.c) $(LIBSIM) $(L
 TEST_SCRIPTS += tests/maneuver/test_steersim_dlc.sh
 BENCHES += $(BUILD)/bench_dlc
 $(BUILD)/bench_dlc: $(call obj,tests/maneuver/bench_dlc.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
+TESTS += $(BUILD)/tests/test_yawref
+$(BUILD)/tests/test_yawref: $(call obj,tests/maneuver/test_yawref.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)

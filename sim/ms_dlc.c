@@ -32,6 +32,7 @@ void ms_dlc_opts_default(ms_dlc_opts *o)
     o->dt_s = MS_DLC_DEFAULT_DT_S;
     o->steer_period_us = 10000;
     o->stop_after_course = false;
+    o->steer_params = NULL;
 }
 
 const char *ms_dlc_status_name(ms_dlc_status s)
@@ -331,8 +332,8 @@ ms_dlc_status ms_dlc_run_local(const ms_vehicle_params *vp, const ms_dlc_opts *o
      * the rear half of the axles low-speed-only */
     ms_steer core;
     ms_steer_init_result crc;
-    if (ms_steercfg_local_core(vp, thesis_mdeg ? thesis_mdeg : ms_dlc_default_angles_mdeg, o->steer_period_us,
-                               &cfg, &cres, &core, &crc) != MS_CFG_OK) {
+    if (ms_steercfg_local_core_with(vp, thesis_mdeg ? thesis_mdeg : ms_dlc_default_angles_mdeg, o->steer_period_us,
+                                    o->steer_params, &cfg, &cres, &core, &crc) != MS_CFG_OK) {
         init_result(res);
         res->cfg_res = cres;
         return fail(res, MS_DLC_E_CONFIG, cres.field, ms_config_error_name(cres.code));

@@ -65,6 +65,8 @@ typedef struct {
     double dt_s;                 /* model step; must divide MS_DLC_COST_DT_S; default MS_DLC_DEFAULT_DT_S */
     uint32_t steer_period_us;    /* provider period; default 10000 */
     bool stop_after_course;      /* stop once every corner is past the course end (GA); default false */
+    const ms_steer_params *steer_params; /* the in-process core's (ms_dlc_run_local): its steering strategy,
+                                            speed limit, timeouts; NULL (default) = ms_steer_params_default */
 } ms_dlc_opts;
 
 typedef enum {

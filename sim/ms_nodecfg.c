@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_aws.h"
 #include "ms_steercfg.h"
 #include "ms_textfile.h"
 
@@ -34,6 +35,9 @@ int ms_nodecfg_load(const char *path, unsigned n_axles, ms_steer_params *par, ms
     const char *pos = text;
     char line[1024];
     int lineno = 0, rc = 0, got;
+    ms_aws_keys aws;   /* the strategy's keys apply together at the end (order-independent) */
+    ms_aws_keys_init(&aws);
+    unsigned aws_idx = 0;
     while (rc == 0 && (got = ms_text_next_line(&pos, line, sizeof line)) != 0) {
         lineno++;
         if (got < 0) {
@@ -75,12 +79,18 @@ int ms_nodecfg_load(const char *path, unsigned n_axles, ms_steer_params *par, ms
         } else if (!strcmp(key, "heartbeat_period_us")) {
             if (!(rc = parse_range(field, val, 1000, 10000000, &v, err, errlen)))
                 ncfg->heartbeat_period_us = (uint32_t)v;
+        } else if (ms_aws_is_key(key, &aws_idx)) {
+            rc = ms_aws_keys_parse(&aws, aws_idx, (unsigned)lineno, val, field, err, errlen);
         } else {
             snprintf(err, errlen, "%s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, "
-                                  "speed_timeout_us, max_delta, heartbeat_period_us)", field);
+                                  "speed_timeout_us, max_delta, heartbeat_period_us, aws_strategy, "
+                                  "aws_fade_start_kmh, aws_fade_end_kmh, aws_hysteresis_kmh, aws_inphase_start_kmh, "
+                                  "aws_inphase_end_kmh, aws_inphase_gain)", field);
             rc = -1;
         }
     }
+    if (rc == 0)
+        rc = ms_aws_keys_apply(&aws, par, path, err, errlen);
     free(text);
     return rc;
 }

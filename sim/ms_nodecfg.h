@@ -8,6 +8,7 @@
  *     max_delta = 2                  # E2E: largest accepted counter step, 1..15
  *     heartbeat_period_us = 100000   # 1000..10000000
  *     max_angles_mdeg = L1,..,Ln,R1,..,Rn   # thesis signs, mdeg (sim/ms_steercfg.h policy)
+ *     aws_strategy = phase           # the steering strategy and its aws_* keys (sim/ms_aws.h)
  *
  * Every key is optional; a key given overrides the value passed in.  Unknown
  * keys are errors.
@@ -22,7 +23,8 @@
 #include "ms_node.h"
 #include "ms_steer.h"
 
-/* Read path: the keys it gives replace the fields of *par and *ncfg; a
+/* Read path: the keys it gives replace the fields of *par and *ncfg (the
+ * strategy's aws_* keys together at the end, checked as a schedule); a
  * max_angles_mdeg line fills mdeg[2 * n_axles] and sets *had_angles.  0, or -1
  * with "path:line: key: ..." (or why the file cannot be read) in err. */
 int ms_nodecfg_load(const char *path, unsigned n_axles, ms_steer_params *par, ms_node_cfg *ncfg, int32_t *mdeg,

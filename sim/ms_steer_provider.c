@@ -1,9 +1,16 @@
 /* ms_steer_provider.c - the in-process steering provider. */
 #include "ms_steer_provider.h"
 
+#include <stddef.h>
+
 ms_steer_params ms_steer_provider_params(uint32_t period_us)
 {
-    ms_steer_params par = ms_steer_params_default;
+    return ms_steer_provider_params_from(NULL, period_us);
+}
+
+ms_steer_params ms_steer_provider_params_from(const ms_steer_params *base, uint32_t period_us)
+{
+    ms_steer_params par = base ? *base : ms_steer_params_default;
     par.step_us = period_us;
     if (par.demand_timeout_us < 5u * period_us)
         par.demand_timeout_us = 5u * period_us;

@@ -27,4 +27,9 @@ int ms_steer_provider_core(void *ctx, const ms_steer_input *in, uint32_t now_us,
  * must not trip the core's supervision). */
 ms_steer_params ms_steer_provider_params(uint32_t period_us);
 
+/* The same from base instead of the defaults (NULL: the defaults): its steering
+ * strategy, speed limit and timeouts, step_us = period_us, the timeouts raised
+ * as above. */
+ms_steer_params ms_steer_provider_params_from(const ms_steer_params *base, uint32_t period_us);
+
 #endif

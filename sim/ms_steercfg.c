@@ -171,11 +171,18 @@ ms_cfg_error ms_steercfg_local_core(const ms_vehicle_params *vp, const int32_t *
                                     ms_steer_cfg *cfg, ms_cfg_result *cres, ms_steer *core,
                                     ms_steer_init_result *core_rc)
 {
+    return ms_steercfg_local_core_with(vp, thesis_mdeg, period_us, NULL, cfg, cres, core, core_rc);
+}
+
+ms_cfg_error ms_steercfg_local_core_with(const ms_vehicle_params *vp, const int32_t *thesis_mdeg, uint32_t period_us,
+                                         const ms_steer_params *base, ms_steer_cfg *cfg, ms_cfg_result *cres,
+                                         ms_steer *core, ms_steer_init_result *core_rc)
+{
     *core_rc = MS_STEER_E_CONFIG;
     const ms_cfg_error e = ms_steercfg_for_vehicle(vp, thesis_mdeg, cfg, cres);
     if (e != MS_CFG_OK)
         return e;
-    const ms_steer_params par = ms_steer_provider_params(period_us);
+    const ms_steer_params par = ms_steer_provider_params_from(base, period_us);
     *core_rc = ms_steer_init(core, cfg, &par);
     return MS_CFG_OK;
 }

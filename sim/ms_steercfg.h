@@ -72,4 +72,10 @@ ms_cfg_error ms_steercfg_local_core(const ms_vehicle_params *vp, const int32_t *
                                     ms_steer_cfg *cfg, ms_cfg_result *cres, ms_steer *core,
                                     ms_steer_init_result *core_rc);
 
+/* The same with the core's parameters from base (its steering strategy, speed
+ * limit and timeouts; ms_steer_provider_params_from; NULL = the defaults). */
+ms_cfg_error ms_steercfg_local_core_with(const ms_vehicle_params *vp, const int32_t *thesis_mdeg, uint32_t period_us,
+                                         const ms_steer_params *base, ms_steer_cfg *cfg, ms_cfg_result *cres,
+                                         ms_steer *core, ms_steer_init_result *core_rc);
+
 #endif

@@ -49,6 +49,7 @@ void ms_turn_opts_default(ms_turn_opts *o)
     o->early_stop = false;
     o->steady_radius_tol_mm = 0.5;
     o->steady_speed_tol = 0.01;
+    o->steer_params = NULL;
 }
 
 static ms_turn_status opt_fail(ms_turn_result *res, const char *field)
@@ -389,7 +390,8 @@ ms_turn_status ms_turn_run_local(const ms_vehicle_params *vp, const ms_turn_opts
     memset(res, 0, sizeof *res);
     if (!vp || !o || !thesis_mdeg)
         return opt_fail(res, "vehicle params / opts / angles");
-    if (ms_steercfg_local_core(vp, thesis_mdeg, o->steer_period_us, &cfg, &cres, &core, &crc) != MS_CFG_OK)
+    if (ms_steercfg_local_core_with(vp, thesis_mdeg, o->steer_period_us, o->steer_params, &cfg, &cres, &core, &crc) !=
+        MS_CFG_OK)
         return opt_fail(res, cres.field ? cres.field : "steering configuration");
     if (crc != MS_STEER_OK)
         return opt_fail(res, "steer_period_us (steering core refused the parameters)");

@@ -39,6 +39,8 @@ typedef struct {
                                     (within 0.1 mm / 0.001 deg of the full run; tested); default false */
     double steady_radius_tol_mm; /* half-window radius difference allowed; default 0.5 */
     double steady_speed_tol;     /* relative speed deviation allowed; default 0.01 */
+    const ms_steer_params *steer_params; /* the in-process core's (ms_turn_run_local): its steering strategy,
+                                            speed limit, timeouts; NULL (default) = ms_steer_params_default */
 } ms_turn_opts;
 
 #define MS_TURN_DEFAULT_DT_S 0.005

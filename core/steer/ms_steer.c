@@ -29,6 +29,37 @@ const ms_steer_params ms_steer_params_default = {
     .aws_inphase_gain = 0,
 };
 
+/* Counter- to in-phase: the default fade, then in phase from 40 to 60 km/h to
+ * a quarter of the counter-phase angle (docs/steering.md gives the reasons). */
+const ms_steer_params ms_steer_params_phase = {
+    .step_us = 10000u,
+    .demand_timeout_us = 50000u,
+    .speed_timeout_us = 50000u,
+    .speed_max_mps = MS_Q16_KMH_MILLI(120000),
+    .aws_fade_start_mps = MS_Q16_KMH_MILLI(20000),
+    .aws_fade_end_mps = MS_Q16_KMH_MILLI(40000),
+    .aws_hysteresis_mps = MS_Q16_KMH_MILLI(3000),
+    .aws_strategy = MS_AWS_PHASE,
+    .aws_inphase_start_mps = MS_Q16_KMH_MILLI(40000),
+    .aws_inphase_end_mps = MS_Q16_KMH_MILLI(60000),
+    .aws_inphase_gain = MS_Q29_ONE / 4,
+};
+
+/* Locked: the defaults, the rear axles never steer. */
+const ms_steer_params ms_steer_params_locked = {
+    .step_us = 10000u,
+    .demand_timeout_us = 50000u,
+    .speed_timeout_us = 50000u,
+    .speed_max_mps = MS_Q16_KMH_MILLI(120000),
+    .aws_fade_start_mps = MS_Q16_KMH_MILLI(20000),
+    .aws_fade_end_mps = MS_Q16_KMH_MILLI(40000),
+    .aws_hysteresis_mps = MS_Q16_KMH_MILLI(3000),
+    .aws_strategy = MS_AWS_LOCKED,
+    .aws_inphase_start_mps = 0,
+    .aws_inphase_end_mps = 0,
+    .aws_inphase_gain = 0,
+};
+
 static ms_steer_init_result params_fail(const char **field, const char *name)
 {
     if (field)

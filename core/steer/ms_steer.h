@@ -199,4 +199,10 @@ const char *ms_steer_status_bit_name(uint32_t bit);
  * MS_AWS_FADE, in-phase fields 0). */
 extern const ms_steer_params ms_steer_params_default;
 
+/* The defaults with the other strategies: counter-phase faded out 20 -> 40 km/h,
+ * then in phase 40 -> 60 km/h to a quarter of the counter-phase angle
+ * (aws_inphase_gain 1/4); and the rear axles locked at every speed. */
+extern const ms_steer_params ms_steer_params_phase;
+extern const ms_steer_params ms_steer_params_locked;
+
 #endif

@@ -4,6 +4,7 @@
  *   steeropt dlc   [--angles L1,..,R4 | --config original|FILE] [GA flags]
  *   steeropt calibrate [GA flags] [--polish N]
  *   steeropt sweep --b1 LIST [GA flags]
+ *   steeropt strategies [--strategies LIST] [GA flags]
  *   steeropt sphere [GA flags] [--eval-delay-us N]   (synthetic problem: tests, engine bench)
  *
  * Every run: progress per generation on stderr; key=value lines and a human
@@ -24,6 +25,7 @@ static void usage(FILE *f)
                "  dlc        tune the lane-change steering function for given maximum angles\n"
                "  calibrate  fit the reference vehicle's unknowns to METHOD.md 1.1\n"
                "  sweep      one turning optimisation per bias b1: trade-off + lane-change test\n"
+               "  strategies compare the rear-axle steering strategies on the lane change and the turn\n"
                "  sphere     synthetic problem (tests, engine benchmark)\n"
                "run 'steeropt COMMAND --help' for the options of a command\n");
 }
@@ -32,7 +34,7 @@ int main(int argc, char **argv)
 {
     static const ms_cli_command cmds[] = {
         { "turn", cmd_turn }, { "dlc", cmd_dlc }, { "calibrate", cmd_calibrate },
-        { "sweep", cmd_sweep }, { "sphere", cmd_sphere },
+        { "sweep", cmd_sweep }, { "strategies", cmd_strategies }, { "sphere", cmd_sphere },
     };
     return ms_cli_dispatch("steeropt", argc, argv, cmds, ARRAY_LEN(cmds), usage);
 }

@@ -4,7 +4,7 @@
  * fitness plot) and the vehicle of the run.
  *
  * One file per subcommand (steeropt_turn.c, steeropt_dlc.c,
- * steeropt_calibrate.c, steeropt_sweep.c, steeropt_sphere.c), steeropt.c
+ * steeropt_calibrate.c, steeropt_sweep.c, steeropt_strategies.c, steeropt_sphere.c), steeropt.c
  * dispatches; docs/DEVELOPING.md ("How to add a study") walks through a new one.
  */
 #ifndef STEEROPT_H
@@ -123,6 +123,7 @@ int cmd_turn(int argc, char **argv);
 int cmd_dlc(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_strategies(int argc, char **argv);
 int cmd_sphere(int argc, char **argv);
 
 #endif

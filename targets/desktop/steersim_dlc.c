@@ -14,6 +14,7 @@
 #include "ms_tirfile.h"
 #include "ms_trace.h"
 #include "ms_vehfile.h"
+#include "ms_aws.h"
 #include "steersim.h"
 
 static void usage(FILE *f, const void *ctx)
@@ -34,6 +35,10 @@ static void usage(FILE *f, const void *ctx)
             "                     lane-change study's -29,-16,13.7,27,-26.5,-13.6,8.39,23)\n"
             "  --config FILE      maximum angles from a steering-configuration file (steeropt's\n"
             "                     best.cfg, format in sim/ms_cfgfile.h); instead of --angles\n"
+            "  --strategy NAME    the steering core's rear-axle speed schedule: fade (default),\n"
+            "                     fade-low, fade-high, phase, locked (docs/steering.md)\n"
+            "  --node-config FILE steerd's node settings instead: their strategy (aws_* keys),\n"
+            "                     timeouts and max_angles_mdeg (sim/ms_nodecfg.h)\n"
             "  --speed KMH        target speed (default 80; allowed 1.8 .. 120)\n"
             "  --duration S       simulated time (default 20; allowed (0, 600])\n"
             "  --start M          course start ahead of the initial CoG (default 42)\n"
@@ -90,7 +95,7 @@ int steersim_dlc_main(int argc, char **argv, int single)
     if (single)
         lp = ms_lane_params_example_single;
     int32_t angles_mdeg[2 * MS_MAX_AXLES];
-    const char *angles = NULL, *config = NULL;
+    const char *angles = NULL, *config = NULL, *strategy = NULL, *node_config = NULL;
     const char *csv = NULL, *svg = NULL, *vehfile = NULL, *tirfile = NULL;
     double interval = 0.01;
 
@@ -101,6 +106,8 @@ int steersim_dlc_main(int argc, char **argv, int single)
         { .name = "--params", .kind = MS_OPT_CUSTOM, .dst = &pd, .parse = opt_params },
         { .name = "--angles", .kind = MS_OPT_STRING, .dst = &angles },
         { .name = "--config", .kind = MS_OPT_STRING, .dst = &config },
+        { .name = "--strategy", .kind = MS_OPT_STRING, .dst = &strategy },
+        { .name = "--node-config", .kind = MS_OPT_STRING, .dst = &node_config },
         { .name = "--speed", .kind = MS_OPT_DOUBLE, .dst = &speed_kmh, .lo = 1.8, .hi = 120.0,
           .allowed = "1.8 .. 120 km/h", .given = &speed_given },
         { .name = "--duration", .kind = MS_OPT_DOUBLE, .dst = &o.duration_s, .lo = 1e-3, .hi = 600.0,
@@ -150,11 +157,19 @@ int steersim_dlc_main(int argc, char **argv, int single)
             return 2;
         }
     }
-    const bool have_angles = angles || config;
+    bool have_angles = angles || config, file_angles = false;
+    ms_steer_params spar = ms_steer_params_default;
+    if (ms_aws_from_args(strategy, node_config, vp.n_axles, have_angles, &spar, angles_mdeg, &file_angles, verr,
+                         sizeof verr) != 0) {
+        fprintf(stderr, "steersim %s: %s\n", cmd, verr);
+        return 2;
+    }
     if (have_angles && ms_steercfg_from_args(angles, config, vp.n_axles, NULL, angles_mdeg, verr, sizeof verr) != 0) {
         fprintf(stderr, "steersim %s: %s\n", cmd, verr);
         return 2;
     }
+    have_angles = have_angles || file_angles;
+    o.steer_params = &spar;
     ms_lane_check why;
     if (!ms_lane_params_validate(&lp, o.single, &why)) {
         double pv[MS_LANE_N_PARAMS];
@@ -191,6 +206,7 @@ int steersim_dlc_main(int argc, char **argv, int single)
                 ms_dlc_status_name(st), r.simulated_s, r.field, r.rule);
     }
 
+    ms_aws_print(stdout, "aws_", &spar);
     ms_report_dlc(stdout, &o, &lp, &r);
 
     int rc = st == MS_DLC_OK ? 0 : 1;

@@ -17,6 +17,7 @@
 #include "ms_tirfile.h"
 #include "ms_turn.h"
 #include "ms_vehfile.h"
+#include "ms_aws.h"
 #include "steersim.h"
 
 static void turn_help(FILE *f, const void *ctx)
@@ -32,6 +33,10 @@ static void turn_help(FILE *f, const void *ctx)
             "                        -27,-13.7,13.7,27,-23,-8.39,8.39,23\n"
             "  --config FILE         maximum angles from a configuration file (steeropt's best.cfg,\n"
             "                        format in sim/ms_cfgfile.h); instead of --angles\n"
+            "  --strategy NAME       the steering core's rear-axle speed schedule: fade (default),\n"
+            "                        fade-low, fade-high, phase, locked (docs/steering.md)\n"
+            "  --node-config FILE    steerd's node settings instead: their strategy (aws_* keys),\n"
+            "                        timeouts and max_angles_mdeg (sim/ms_nodecfg.h)\n"
             "  --speed KMH           target speed, km/h (default 10; allowed 1.8..162)\n"
             "  --model NAME          nonlinear (default) or bicycle\n"
             "  --vehicle FILE        vehicle file (data/ref8x8.veh is the built-in one)\n"
@@ -60,6 +65,7 @@ int steersim_turn_main(int argc, char **argv)
     ms_turn_opts_default(&o);
     ms_vehicle_params vp = ms_vehicle_ref8x8;
     const char *angles = NULL, *config = NULL, *vehfile = NULL, *tirfile = NULL, *csv = NULL, *svg = NULL;
+    const char *strategy = NULL, *node_config = NULL;
     double csv_interval = 0.05, speed_kmh = 0.0, period_ms = 0.0;
     int allow_unsteady = 0, early = 0, model = 0, speed_given = 0, period_given = 0;
     char err[1024];
@@ -67,6 +73,8 @@ int steersim_turn_main(int argc, char **argv)
     const ms_opt opts[] = {
         { .name = "--angles", .kind = MS_OPT_STRING, .dst = &angles },
         { .name = "--config", .kind = MS_OPT_STRING, .dst = &config },
+        { .name = "--strategy", .kind = MS_OPT_STRING, .dst = &strategy },
+        { .name = "--node-config", .kind = MS_OPT_STRING, .dst = &node_config },
         { .name = "--speed", .kind = MS_OPT_DOUBLE, .dst = &speed_kmh, .lo = 1.8, .hi = 162.0, .given = &speed_given },
         { .name = "--model", .kind = MS_OPT_CHOICE, .dst = &model, .allowed = "nonlinear, bicycle" },
         { .name = "--vehicle", .kind = MS_OPT_STRING, .dst = &vehfile },
@@ -121,11 +129,20 @@ int steersim_turn_main(int argc, char **argv)
     }
 
     int32_t mdeg[MS_MAX_WHEELS];
-    if (ms_steercfg_from_args(angles, config, vp.n_axles, vp.n_axles == 4 ? ms_maxangles_original.thesis_mdeg : NULL,
+    ms_steer_params spar = ms_steer_params_default;
+    bool file_angles = false;
+    if (ms_aws_from_args(strategy, node_config, vp.n_axles, angles || config, &spar, mdeg, &file_angles, err,
+                         sizeof err) != 0) {
+        fprintf(stderr, "steersim turn: %s\n", err);
+        return 2;
+    }
+    if (!file_angles &&
+        ms_steercfg_from_args(angles, config, vp.n_axles, vp.n_axles == 4 ? ms_maxangles_original.thesis_mdeg : NULL,
                               mdeg, err, sizeof err) != 0) {
         fprintf(stderr, "steersim turn: %s\n", err);
         return 2;
     }
+    o.steer_params = &spar;
 
     ms_trace tr;
     ms_trace_sample *buf = NULL;
@@ -175,5 +192,6 @@ int steersim_turn_main(int argc, char **argv)
     }
     free(buf);
 
+    ms_aws_print(stdout, "aws_", &spar);
     return ms_report_turn(stdout, "steersim turn", &o, &r, allow_unsteady != 0);
 }

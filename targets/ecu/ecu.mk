@@ -35,7 +35,7 @@ ECU_LDFLAGS := -nostdlib -Wl,--gc-sections -Wl,--no-warn-rwx-segments -Ltargets/
 ECU_CORE_SRCS := $(STEER_SRCS) $(CAN_SRCS)
 ECU_RT_SRCS   := targets/ecu/ecu_startup.c targets/ecu/ecu_libc.c targets/ecu/ecu_tick.c
 ECU_PROD_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_board.c targets/ecu/ecu_main.c targets/ecu/ecu_app.c \
-                 targets/node/ms_node_runner.c \
+                 targets/ecu/ecu_config.c targets/node/ms_node_runner.c \
                  targets/ecu/ecu_clock.c targets/ecu/ecu_wdg.c targets/ecu/ecu_fault.c \
                  hal/bxcan/ms_bxcan.c $(ECU_CORE_SRCS)
 # The golden-vector harness is test code (tests/ecu/ecu_golden_main.c with the
@@ -48,6 +48,18 @@ ECU_BENCH_SRCS := $(ECU_RT_SRCS) targets/ecu/ecu_semihost.c tests/ecu/ecu_bench_
                   tests/golden/golden_steer.c hal/bxcan/ms_bxcan.c $(ECU_CORE_SRCS)
 
 ecu_obj = $(patsubst %.c,$(ECU_BUILD)/$(1)/obj/%.o,$(2))
+
+# The production images' steering strategy (targets/ecu/ecu_config.h):
+# make ecu ECU_STRATEGY=fade|phase|locked.  A stamp file named after it makes
+# a change of the choice rebuild the configuration object.
+ECU_STRATEGY ?= fade
+ECU_STRATEGY_ID := $(if $(filter fade,$(ECU_STRATEGY)),0,$(if $(filter phase,$(ECU_STRATEGY)),1,$(if \
+                   $(filter locked,$(ECU_STRATEGY)),2,$(error ECU_STRATEGY = '$(ECU_STRATEGY)' is not allowed \
+                   (allowed: fade, phase, locked)))))
+$(ECU_BUILD)/strategy.$(ECU_STRATEGY):
+	@mkdir -p $(@D) && rm -f $(ECU_BUILD)/strategy.* && touch $@
+$(ECU_BUILD)/%/obj/targets/ecu/ecu_config.o: $(ECU_BUILD)/strategy.$(ECU_STRATEGY)
+$(ECU_BUILD)/%/obj/targets/ecu/ecu_config.o: ECU_CFLAGS += -DECU_AWS_STRATEGY=$(ECU_STRATEGY_ID)
 $(ECU_BUILD)/%/obj/tests/ecu/ecu_golden_main.o: ECU_CFLAGS += -Itests/golden
 $(ECU_BUILD)/%/obj/tests/ecu/ecu_bench_main.o: ECU_CFLAGS += -Itests/golden
 
@@ -130,10 +142,11 @@ $(BUILD)/tests/ecu/test_bxcan: $(call obj,tests/ecu/test_bxcan.c tests/ecu/bxcan
 TESTS += $(BUILD)/tests/ecu/test_ecu_app
 TESTS_M32 += $(BUILD)/tests/ecu/test_ecu_app
 $(BUILD)/tests/ecu/test_ecu_app: $(call obj,tests/ecu/test_ecu_app.c tests/ecu/bxcan_model.c \
-                                 targets/ecu/ecu_app.c targets/node/ms_node_runner.c) \
+                                 targets/ecu/ecu_app.c targets/ecu/ecu_config.c targets/node/ms_node_runner.c) \
                                  $(BUILD)/obj/tests/ecu/ms_bxcan_modelio.o $(LIBCAN) $(LIBSTEER)
 	$(LINK)
-$(BUILD)/obj/tests/ecu/test_ecu_app.o $(BUILD)/obj/targets/ecu/ecu_app.o: CFLAGS += -Itargets/ecu -Itargets/node
+$(BUILD)/obj/tests/ecu/test_ecu_app.o $(BUILD)/obj/targets/ecu/ecu_app.o $(BUILD)/obj/targets/ecu/ecu_config.o: \
+    CFLAGS += -Itargets/ecu -Itargets/node
 
 # The main loop's wait for the next period (ecu_wait.h) on a model of PRIMASK/WFI.
 TESTS += $(BUILD)/tests/ecu/test_ecu_wait

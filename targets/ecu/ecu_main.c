@@ -24,6 +24,7 @@
 #include "ecu_board.h"
 #include "ecu_clock.h"
 #include "ecu_cm.h"
+#include "ecu_config.h"
 #include "ecu_diag.h"
 #include "ecu_fault.h"
 #include "ecu_stm32f4.h"
@@ -74,8 +75,8 @@ int main(void)
     ecu_fault_init();
     ecu_board_priorities();
 
-    const ms_steer_params *par = &ms_steer_params_default;
-    if (ecu_app_init(&app, &ms_cfg_original, par, &ms_node_cfg_default) != MS_NODE_OK)
+    const ms_steer_params *par = ecu_config_params();   /* with the strategy of the build (ECU_STRATEGY) */
+    if (ecu_app_init(&app, ecu_config_steer(), par, ecu_config_node()) != MS_NODE_OK)
         return 1;   /* the built-in configuration is checked by the host tests */
     if (!ecu_tick_start(clk.core_hz, par->step_us))
         return 2;   /* returning parks the core: the watchdog resets it */

@@ -33,6 +33,7 @@ typedef struct {
     const char *config;           /* multisteer-maxangles file (sim/ms_cfgfile.h) */
     const char *node_config;      /* the node's own key = value settings */
     const char *angles;           /* --angles L1,..,R4, deg, thesis signs */
+    const char *strategy;         /* --strategy NAME: a named steering strategy (sim/ms_aws.h) */
     const char *log;
     uint64_t cycles;              /* 0: until SIGINT/SIGTERM */
     bool no_rt;

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ms_aws.h"
 #include "ms_cli.h"
 #include "ms_nodecfg.h"
 #include "ms_steercfg.h"
@@ -31,6 +32,12 @@ static void usage(FILE *f)
             "                        max_delta (1..15)  heartbeat_period_us (1000..10000000)\n"
             "                        max_angles_mdeg = L1,..,L4,R1,..,R4  (thesis signs, mdeg;\n"
             "                        not together with --config or --angles)\n"
+            "                        aws_strategy = fade|fade-low|fade-high|phase|locked and\n"
+            "                        aws_fade_start_kmh, aws_fade_end_kmh, aws_hysteresis_kmh,\n"
+            "                        aws_inphase_start_kmh, aws_inphase_end_kmh (0..300),\n"
+            "                        aws_inphase_gain ((0, 1]): the steering strategy (docs/steering.md)\n"
+            "  --strategy NAME     the steering strategy by name (as aws_strategy; not together with\n"
+            "                      --node-config): fade (default), fade-low, fade-high, phase, locked\n"
             "  --log FILE          one key=value line per sent wheel command (temp + rename at exit)\n"
             "  --cycles N          stop after N steps (default 0: run until SIGINT/SIGTERM)\n"
             "  --no-rt             do not try mlockall / SCHED_FIFO\n"
@@ -51,7 +58,7 @@ static void help(FILE *f, const void *ctx)
 int parse_args(int argc, char **argv, options *o)
 {
     *o = (options){ .can = NULL, .period_us = 10000u, .trigger = TRIG_PERIOD, .config = NULL, .node_config = NULL,
-                    .angles = NULL, .log = NULL, .cycles = 0, .no_rt = false, .priority = 80 };
+                    .angles = NULL, .strategy = NULL, .log = NULL, .cycles = 0, .no_rt = false, .priority = 80 };
     int trigger = 0, no_rt = 0;
     unsigned period = o->period_us, priority = 80;
     const ms_opt opts[] = {
@@ -61,6 +68,7 @@ int parse_args(int argc, char **argv, options *o)
         { .name = "--config", .kind = MS_OPT_STRING, .dst = &o->config },
         { .name = "--node-config", .kind = MS_OPT_STRING, .dst = &o->node_config },
         { .name = "--angles", .kind = MS_OPT_STRING, .dst = &o->angles },
+        { .name = "--strategy", .kind = MS_OPT_STRING, .dst = &o->strategy },
         { .name = "--log", .kind = MS_OPT_STRING, .dst = &o->log },
         { .name = "--cycles", .kind = MS_OPT_U64, .dst = &o->cycles, .ulo = 0, .uhi = UINT32_MAX },
         { .name = "--no-rt", .kind = MS_OPT_FLAG, .dst = &no_rt },
@@ -81,6 +89,11 @@ int parse_args(int argc, char **argv, options *o)
         fprintf(stderr, "steerd: give --angles or --config, not both\n");
         return MS_CLI_USAGE;
     }
+    if (o->strategy && o->node_config) {
+        fprintf(stderr, "steerd: give --strategy or --node-config, not both (in the file: aws_strategy = %s)\n",
+                o->strategy);
+        return MS_CLI_USAGE;
+    }
     return 0;
 }
 
@@ -93,6 +106,10 @@ int load_steering(const options *o, ms_steer_cfg *cfg, ms_steer_params *par, ms_
     bool node_angles = false;
     int32_t mdeg[2 * MS_MAX_AXLES];
     char err[1600];
+    if (o->strategy && ms_aws_preset(o->strategy, par) != 0) {
+        fprintf(stderr, "steerd: --strategy = '%s' is not allowed (allowed: %s)\n", o->strategy, ms_aws_preset_names());
+        return -1;
+    }
     if (o->node_config &&
         ms_nodecfg_load(o->node_config, cfg->n_axles, par, ncfg, mdeg, &node_angles, err, sizeof err) != 0) {
         fprintf(stderr, "steerd: --node-config: %s\n", err);

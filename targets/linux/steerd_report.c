@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_aws.h"
 #include "steerd.h"
 
 static uint64_t lat_quantile(const steerd *d, uint64_t num, uint64_t den)
@@ -57,6 +58,7 @@ void summary(steerd *d)
     uint64_t med = lat_quantile(d, 1, 2), p99 = lat_quantile(d, 99, 100);
     printf("can=%s\ntrigger=%s\nperiod_us=%u\n", d->opt.can, d->opt.trigger == TRIG_RX ? "rx" : "period",
            (unsigned)d->opt.period_us);
+    ms_aws_print(stdout, "aws_", ms_node_params(&d->run.node));
     printf("rx_frames=%u\nrx_ignored=%u\ntx_frames=%" PRIu64 "\ntx_failed=%" PRIu64 "\n", c->rx_frames, c->rx_ignored,
            d->run.tx_sent, d->run.tx_failed);
     print_e2e(&d->run.node, false);

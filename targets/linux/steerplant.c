@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_aws.h"
 #include "ms_cfgfile.h"
 #include "ms_cli.h"
 #include "ms_dlc.h"
@@ -61,6 +62,9 @@ static void usage(FILE *o)
         "  --config FILE        maximum wheel angles from a steering-configuration file\n"
         "                       (steeropt's best.cfg, sim/ms_cfgfile.h; as steersim and\n"
         "                       steerd --config); instead of --angles\n"
+        "  --strategy NAME      local mode: the steering strategy (as steerd --strategy)\n"
+        "  --node-config FILE   local mode: steerd's node settings (strategy, timeouts, angles);\n"
+        "                       over CAN steerd steers: give it these instead\n"
         "  --speed KMH          target speed (turn default 10, lane change 80)\n"
         "  --duration S         simulated time (turn 50, lane change 20)\n"
         "  --window S           turn: analysis window start (default 25)\n"
@@ -134,6 +138,7 @@ int main(int argc, char **argv)
     int32_t angles[2 * MS_MAX_AXLES];
     double start_m = -1, dt = -1, steer_period_ms = -1;
     const char *vehfile = NULL, *tirfile = NULL, *config = NULL, *angles_text = NULL;
+    const char *strategy = NULL, *node_config = NULL;
     bool allow_unsteady = false;
     double lane[MS_LANE_N_PARAMS];
     int n_lane = 0;
@@ -148,6 +153,8 @@ int main(int argc, char **argv)
         { .name = "--wait-ms", .kind = MS_OPT_UINT, .dst = &wait_ms, .ulo = 1, .uhi = 60000 },
         { .name = "--angles", .kind = MS_OPT_STRING, .dst = &angles_text },
         { .name = "--config", .kind = MS_OPT_STRING, .dst = &config },
+        { .name = "--strategy", .kind = MS_OPT_STRING, .dst = &strategy },
+        { .name = "--node-config", .kind = MS_OPT_STRING, .dst = &node_config },
         { .name = "--params", .kind = MS_OPT_CUSTOM, .dst = &pd, .parse = opt_params },
         { .name = "--speed", .kind = MS_OPT_DOUBLE, .dst = &speed_kmh, .lo = 1.8, .hi = 120, .allowed = "1.8 .. 120 km/h" },
         { .name = "--duration", .kind = MS_OPT_DOUBLE, .dst = &duration, .lo = 1e-3, .hi = 600, .allowed = "0.001 .. 600 s" },
@@ -210,9 +217,21 @@ int main(int argc, char **argv)
     p.n_axles = vp->n_axles;
     /* The steering configuration: only the local mode steers with it; over CAN
      * steerd has its own (give it the same --angles or --config). */
-    char aerr[800];
+    char aerr[1800];
+    if ((strategy || node_config) && p.mode != MODE_LOCAL) {
+        fprintf(stderr, "steerplant: %s applies to --mode local only (over CAN steerd steers: give steerd the "
+                        "strategy)\n", strategy ? "--strategy" : "--node-config");
+        return 2;
+    }
+    ms_steer_params spar = ms_steer_params_default;
+    bool file_angles = false;
+    if (ms_aws_from_args(strategy, node_config, vp->n_axles, angles_text || config, &spar, angles, &file_angles, aerr,
+                         sizeof aerr) != 0) {
+        fprintf(stderr, "steerplant: %s\n", aerr);
+        return 2;
+    }
     const int32_t *dflt = vp->n_axles != 4 ? NULL : is_turn ? ms_maxangles_original.thesis_mdeg : ms_dlc_default_angles_mdeg;
-    if (ms_steercfg_from_args(angles_text, config, vp->n_axles, dflt, angles, aerr, sizeof aerr) != 0) {
+    if (!file_angles && ms_steercfg_from_args(angles_text, config, vp->n_axles, dflt, angles, aerr, sizeof aerr) != 0) {
         fprintf(stderr, "steerplant: %s\n", aerr);
         return 2;
     }
@@ -227,9 +246,10 @@ int main(int argc, char **argv)
     if (p.mode == MODE_LOCAL) {
         /* as steersim's in-process core (timeouts follow a long period) */
         ms_steer_init_result crc;
-        (void)ms_steercfg_local_core(vp, angles,
-                                     steer_period_ms > 0 ? (uint32_t)steer_period_ms * 1000u : ms_steer_params_default.step_us,
-                                     &cfg, &cres, &p.core, &crc);
+        (void)ms_steercfg_local_core_with(vp, angles,
+                                          steer_period_ms > 0 ? (uint32_t)steer_period_ms * 1000u
+                                                              : ms_steer_params_default.step_us,
+                                          &spar, &cfg, &cres, &p.core, &crc);
         if (crc != MS_STEER_OK) {
             fprintf(stderr, "steerplant: the steering core rejected the configuration\n");
             return 2;
@@ -302,6 +322,8 @@ int main(int argc, char **argv)
     printf("\n");
     static const char *const mode_name[] = { "lockstep", "realtime", "local" };
     printf("plant_mode=%s\n", mode_name[p.mode]);
+    if (p.mode == MODE_LOCAL)
+        ms_aws_print(stdout, "plant_aws_", &spar);   /* over CAN the strategy is steerd's (its summary prints it) */
     printf("plant_provider_calls=%lu\n", (unsigned long)p.provider_calls);
     /* Wall time of the maneuver (model + bus round trips); a figure for make bench. */
     printf("plant_wall_s=%.3f\n", wall_s);

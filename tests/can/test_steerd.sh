@@ -98,6 +98,23 @@ usage_case node_config_count "4 values given, 8 expected" --can mem --node-confi
 printf 'max_angles_mdeg = -85000,-13700,13700,27000, -23000,-8390,8390,23000\n' > "$tmp/bad4.cfg"
 usage_case node_config_mech "axle\[0\].max_inner_rad: .*85.000 deg" --can mem --node-config "$tmp/bad4.cfg"
 usage_case node_config_missing "--node-config: $tmp/nosuch.cfg: cannot open" --can mem --node-config "$tmp/nosuch.cfg"
+# The steering strategy: by name (--strategy) or in the node settings (aws_* keys); the summary names it.
+"$SD" --can mem --cycles 5 --no-rt --strategy phase > "$tmp/s.out" 2>&1; rc=$?
+if [ $rc -eq 0 ] && [ "$(kv aws_strategy "$tmp/s.out")" = phase ] && [ "$(kv aws_inphase_gain "$tmp/s.out")" = 0.250000 ]; then
+  pass strategy_option; else fail strategy_option "rc=$rc $(grep aws_ "$tmp/s.out" | tr '\n' ' ')"; fi
+"$SD" --can mem --cycles 5 --no-rt > "$tmp/s0.out" 2>&1
+[ "$(kv aws_strategy "$tmp/s0.out")" = fade ] && pass strategy_default || fail strategy_default "$(grep aws_ "$tmp/s0.out" | tr '\n' ' ')"
+printf 'aws_strategy = fade\naws_fade_start_kmh = 10\naws_fade_end_kmh = 25.5\n' > "$tmp/aws.cfg"
+"$SD" --can mem --cycles 5 --no-rt --node-config "$tmp/aws.cfg" > "$tmp/s1.out" 2>&1; rc=$?
+if [ $rc -eq 0 ] && [ "$(kv aws_strategy "$tmp/s1.out")" = custom ] && [ "$(kv aws_fade_end_kmh "$tmp/s1.out")" = 25.500 ]; then
+  pass strategy_node_config; else fail strategy_node_config "rc=$rc $(grep aws_ "$tmp/s1.out" | tr '\n' ' ')"; fi
+usage_case strategy_name "--strategy = 'sideways' is not allowed (allowed: fade, fade-low, fade-high, phase, locked)" \
+  --can mem --strategy sideways
+usage_case strategy_and_node_config "give --strategy or --node-config, not both" --can mem --strategy locked \
+  --node-config "$tmp/aws.cfg"
+printf 'aws_strategy = phase\naws_inphase_start_kmh = 30\n' > "$tmp/aws_bad.cfg"
+usage_case strategy_node_config_bad "aws_bad.cfg:2: aws_inphase_start_kmh: the schedule is not allowed" \
+  --can mem --node-config "$tmp/aws_bad.cfg"
 
 # Steering-configuration files (--config: the multisteer-maxangles file that
 # steeropt writes as best.cfg and steersim/steerplant read).  The stimulus of

@@ -16,6 +16,7 @@
 #include "bxcan/ms_bxcan.h"
 #include "bxcan_model.h"
 #include "ecu_app.h"
+#include "ecu_config.h"
 #include "ms_node.h"
 #include "ms_proto.h"
 #include "ms_steer.h"
@@ -67,8 +68,9 @@ static void bus_drain(void)
 }
 
 static ms_hal hal;
+static ms_q16_t speed_q16 = 4 * MS_Q16_ONE;   /* the speed frames' value */
 
-static void setup(void)
+static void setup_with(const ms_steer_params *par)
 {
     bxcan_model_reset();
     clock_us = 1u;
@@ -90,10 +92,14 @@ static void setup(void)
     hal.ctx = &dev;
     const uint32_t ids[2] = { MS_ID_DEMAND, MS_ID_SPEED };
     MS_CHECK_EQ_INT(ms_hal_can_set_filters(&hal, ids, 2), MS_HAL_OK);
-    MS_CHECK_EQ_INT(ecu_app_init(&app, &ms_cfg_original, &ms_steer_params_default,
-                                 &ms_node_cfg_default), MS_NODE_OK);
-    MS_CHECK_EQ_INT(ms_node_init(&ref, &ms_cfg_original, &ms_steer_params_default,
-                                 &ms_node_cfg_default), MS_NODE_OK);
+    MS_CHECK_EQ_INT(ecu_app_init(&app, &ms_cfg_original, par, &ms_node_cfg_default), MS_NODE_OK);
+    MS_CHECK_EQ_INT(ms_node_init(&ref, &ms_cfg_original, par, &ms_node_cfg_default), MS_NODE_OK);
+}
+
+static void setup(void)
+{
+    speed_q16 = 4 * MS_Q16_ONE;
+    setup_with(&ms_steer_params_default);
 }
 
 /* Put period k's demand and speed on the bus 2 ms before the step at now. */
@@ -102,7 +108,7 @@ static void inputs(uint32_t k, uint32_t now, bool feed_ref)
     const int32_t phase = (int32_t)(k % 100u) - 50;
     const ms_msg_demand d = { MS_DEMAND_FRACTION, MS_MAP_ACKERMANN,
                               (ms_q29_t)(phase * (MS_Q29_ONE / 64)), (uint16_t)k };
-    const ms_msg_speed s = { true, (ms_q16_t)(4 * MS_Q16_ONE), (uint16_t)k };
+    const ms_msg_speed s = { true, speed_q16, (uint16_t)k };
     ms_can_frame fd, fs, foreign;
     MS_CHECK_EQ_INT(ms_proto_encode_demand(&d, (uint8_t)(k & 0xFu), &fd), MS_PROTO_OK);
     MS_CHECK_EQ_INT(ms_proto_encode_speed(&s, (uint8_t)(k & 0xFu), &fs), MS_PROTO_OK);
@@ -259,10 +265,71 @@ static void test_no_can_still_steps(void)
     MS_CHECK(ms_node_output(&app.node)->status & MS_ST_SAFE);   /* no demand: safe state */
 }
 
+/* The image's built-in configuration: each strategy it can be built with is
+ * the core's own parameter set (the one a node-configuration file naming it
+ * gives steerd: tests/can/test_strategy_bus.c), and the image's period loop
+ * runs it exactly as steerd's node does: at 80 km/h the counter- to in-phase
+ * strategy steers the rear axles with the front, the locked one not at all. */
+static void test_builtin_strategies(void)
+{
+    MS_CHECK(ecu_config_params_for(ECU_STRATEGY_FADE) == &ms_steer_params_default);
+    MS_CHECK(ecu_config_params_for(ECU_STRATEGY_PHASE) == &ms_steer_params_phase);
+    MS_CHECK(ecu_config_params_for(ECU_STRATEGY_LOCKED) == &ms_steer_params_locked);
+    MS_CHECK(ecu_config_params_for(ECU_STRATEGY_COUNT) == NULL);
+    MS_CHECK(ecu_config_params() == &ms_steer_params_default);   /* this build: ECU_STRATEGY=fade */
+    MS_CHECK(ecu_config_steer() == &ms_cfg_original);
+    for (unsigned id = 0; id < ECU_STRATEGY_COUNT; id++) {
+        const ms_steer_params *par = ecu_config_params_for(id);
+        MS_CHECK_EQ_INT(ms_steer_params_validate(par, NULL), MS_STEER_OK);
+        speed_q16 = (ms_q16_t)(((int64_t)80 * 65536 * 1000 + 1800) / 3600);   /* 80 km/h */
+        setup_with(par);
+        const uint32_t step = par->step_us;
+        unsigned mismatches = 0;
+        for (uint32_t k = 0; k < 120u; ++k) {
+            const uint32_t now = (k + 1u) * step;
+            inputs(k, now, true);
+            clock_us = now;
+            g_bxcan_model.n_sent = 0;
+            (void)ecu_app_period(&app, &hal, now, 1u, 32u);
+            ms_can_frame want[MS_NODE_MAX_TX];
+            const size_t nref = ms_node_step(&ref, now, want);
+            bus_drain();
+            MS_CHECK_EQ_INT(g_bxcan_model.n_sent, nref);
+            for (size_t i = 0; i < nref && i < g_bxcan_model.n_sent; ++i)
+                mismatches += !same_frame(&g_bxcan_model.sent[i], &want[i]);
+        }
+        MS_CHECK_EQ_INT(mismatches, 0);
+        /* the last period's wheel frames on the bus: front and rear axle */
+        ms_msg_wheel w1 = { 0 }, w4 = { 0 };
+        uint8_t ax = 0;
+        for (unsigned i = 0; i < g_bxcan_model.n_sent; ++i) {
+            ms_msg_wheel w;
+            if (ms_proto_decode_wheel(&g_bxcan_model.sent[i], &ax, &w) != MS_PROTO_OK)
+                continue;
+            if (ax == 0)
+                w1 = w;
+            if (ax == 3)
+                w4 = w;
+        }
+        /* the last period's demand: (119 % 100 - 50) / 64, a right turn (the fronts may still be
+         * slewing towards it; the small rear angles have arrived) */
+        const ms_q29_t front = w1.angle_rad[MS_LEFT], rear = w4.angle_rad[MS_LEFT];
+        MS_CHECK(front != 0);
+        if (id == ECU_STRATEGY_PHASE)
+            MS_CHECK_MSG(rear < 0, "phase: rear %d does not steer right with the right-turn demand", rear);
+        else
+            MS_CHECK_EQ_INT(rear, 0);
+        MS_CHECK_EQ_INT(ms_node_output(&app.node)->rear_authority,
+                        id == ECU_STRATEGY_PHASE ? -par->aws_inphase_gain : 0);
+    }
+    speed_q16 = 4 * MS_Q16_ONE;
+}
+
 int main(void)
 {
     MS_RUN(test_period_matches_reference_node);
     MS_RUN(test_faults_reach_the_status_frame);
     MS_RUN(test_no_can_still_steps);
+    MS_RUN(test_builtin_strategies);
     return ms_test_finish();
 }

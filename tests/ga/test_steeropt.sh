@@ -284,3 +284,62 @@ if [ $rc -eq 0 ] && [ "$(key "$T/pen.txt" fitness)" = penalty ] && \
 else
   fail turn_penalty_fitness_eq_4_6 "exit $rc, best_fitness $f, radius $r"
 fi
+
+# 12. steeropt strategies: the rear-axle strategies on the lane change and the turn.
+# One given lane-change function (the example's, a clean pass with the default fade): at
+# 80 km/h the fade, fade-low and locked strategies steer no rear axle, so their lane
+# changes are the same run; fade-high (still counter-phase) and phase (in phase) steer
+# the rear axles and change it; at 10 km/h the less rear authority, the larger the radius.
+P=3.344342,2.802952,3.716595,3.327223,3.000874,4.473661,4.272850,5.192396
+$SO strategies --params $P --quiet --out "$T/st" > "$T/st.txt" 2> "$T/st.err"; rc=$?
+k() { key "$T/st.txt" "$1"; }
+gt() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a > b)}'; }
+same_dlc=1
+for s in fade_low locked; do
+  for f in dlc_cost_mm min_clearance_mm max_yaw_rate_dps yaw_overshoot_pct lift_off_total_s; do
+    [ "$(k ${s}_$f)" = "$(k fade_$f)" ] || same_dlc=0
+  done
+done
+if [ $rc -eq 0 ] && [ "$(k fade_dlc_passed)" = 1 ] && [ $same_dlc = 1 ] && [ "$(k fade_max_rear_steer_deg)" = 0.0000 ] \
+   && gt "$(k fade_high_max_rear_steer_deg)" 0 && gt "$(k phase_max_rear_steer_deg)" 0 \
+   && gt "$(k fade_high_max_yaw_rate_dps)" "$(k fade_max_yaw_rate_dps)" \
+   && gt "$(k fade_max_yaw_rate_dps)" "$(k phase_max_yaw_rate_dps)" \
+   && [ "$(k phase_lift_off)" = 0 ] && [ "$(k fade_lift_off)" = 1 ] \
+   && gt "$(k locked_turn_radius_mm)" "$(k fade_low_turn_radius_mm)" \
+   && gt "$(k fade_low_turn_radius_mm)" "$(k fade_turn_radius_mm)" \
+   && [ "$(k fade_turn_radius_mm)" = "$(k phase_turn_radius_mm)" ] \
+   && [ "$(($(wc -l < "$T/st/strategies.csv") - 1))" = 5 ] && [ "$(k lane_function)" = given ]; then
+  pass strategies_given_function_orders_the_schedules
+else
+  fail strategies_given_function_orders_the_schedules "exit $rc: $(grep -E '_(dlc_cost_mm|max_rear_steer_deg|max_yaw_rate_dps|turn_radius_mm)=' "$T/st.txt" | tr '\n' ' ') $(head -2 "$T/st.err")"
+fi
+# the fade's figures are steersim's for the same input
+build/steersim dlc --params $P > "$T/st_sim.txt" 2>/dev/null
+if [ "$(key "$T/st_sim.txt" min_clearance_mm)" = "$(k fade_min_clearance_mm)" ] \
+   && [ "$(key "$T/st_sim.txt" max_yaw_rate_dps)" = "$(k fade_max_yaw_rate_dps)" ]; then
+  pass strategies_fade_is_steersim_dlc
+else
+  fail strategies_fade_is_steersim_dlc "steersim $(key "$T/st_sim.txt" min_clearance_mm) / $(key "$T/st_sim.txt" max_yaw_rate_dps)"
+fi
+# a lane-change GA per strategy (short): the same on 1 and 2 threads, its evaluations counted
+for th in 1 2; do
+  $SO strategies --strategies phase,locked --pop 6 --max-gen 2 --polish 20 --seed 3 --threads $th --quiet \
+    --out "$T/sg$th" > "$T/sg$th.txt" 2> "$T/sg$th.err"
+done
+ev=$(key "$T/sg1.txt" phase_ga_evaluations)
+if cmp -s "$T/sg1/strategies.csv" "$T/sg2/strategies.csv" \
+   && diff <(grep -vE '^(threads|wall_s|strategies_csv)=' "$T/sg1.txt") <(grep -vE '^(threads|wall_s|strategies_csv)=' "$T/sg2.txt") > /dev/null \
+   && [ "$(key "$T/sg1.txt" lane_function)" = "tuned per strategy" ] && [ -n "$ev" ] && [ "$ev" -ge 6 ] && [ "$ev" -le 16 ] \
+   && [ -n "$(key "$T/sg1.txt" locked_turn_radius_mm)" ]; then
+  pass strategies_ga_per_strategy_thread_independent
+else
+  fail strategies_ga_per_strategy_thread_independent "phase_ga_evaluations=$ev $(head -2 "$T/sg1.err" "$T/sg2.err")"
+fi
+$SO strategies --strategies fade,sideways > /dev/null 2> "$T/e5"; rc=$?
+$SO strategies --strategies fade,fade > /dev/null 2> "$T/e6"; rc2=$?
+if [ $rc = 2 ] && grep -q "^steeropt strategies: --strategies = 'fade,sideways' is not allowed (allowed: .*fade, fade-low, fade-high, phase, locked)" "$T/e5" \
+   && [ $rc2 = 2 ] && grep -q "distinct" "$T/e6"; then
+  pass strategies_bad_list_named
+else
+  fail strategies_bad_list_named "exit $rc/$rc2: $(cat "$T/e5" "$T/e6")"
+fi

@@ -11,6 +11,7 @@ sockcan_extended_id hil_can_utils_roundtrip
 hil_turn_lockstep_runs hil_turn_lockstep_equals_local hil_turn_matches_steersim hil_turn_bus_monitor
 hil_turn_candump_dbc_equals_steerd_log
 hil_dlc_lockstep_equals_local hil_dlc_completes_as_steersim hil_dlc_bus_monitor
+hil_strategy_lockstep_equals_local
 hil_faults_lockstep_counted hil_faults_bus_monitor
 hil_silence_safe_state hil_silence_recovery hil_delay_detected hil_realtime_bus_monitor
 hil_cansend_accepted_rejected hil_cansend_documented_session
@@ -228,6 +229,23 @@ tol=$(awk -v c="$c_sim" 'BEGIN { print (c < 0 ? -c : c) * 0.001 + 1 }')
 check hil_dlc_completes_as_steersim "steersim passed=$(kv "$T/dlc.sim" passed) cost=$c_sim simulated_s=$(kv "$T/dlc.sim" simulated_s); over CAN passed=$(kv "$T/dlc.plant" passed) cost=$c_can simulated_s=$(kv "$T/dlc.plant" simulated_s)" \
   eval 'same_kv "$T/dlc.sim" "$T/dlc.plant" passed && same_kv "$T/dlc.sim" "$T/dlc.plant" simulated_s && near "$c_sim" "$c_can" "$tol"'
 check hil_dlc_bus_monitor "$(mon_why dlc)" mon_ok dlc
+
+# A steering strategy other than the default over vcan: steerd and the plant's
+# in-process core read the same node settings (aws_strategy = phase: at 80 km/h
+# the rear axles steer in phase with the front at a quarter of their
+# counter-phase ratio); lockstep must equal the local run to the last digit.
+{ cat "$T/lockstep_node.cfg"; echo "aws_strategy = phase"; } > "$T/phase_node.cfg"
+"$PLANT" dlc --mode local --config "$T/dlc_angles.cfg" --node-config "$T/phase_node.cfg" > "$T/ph.local" 2> /dev/null
+steerd_start ph --trigger rx --node-config "$T/phase_node.cfg" --config "$T/dlc_angles.cfg"
+"$PLANT" dlc --can "$IF" --mode lockstep --wait-ms 10000 --config "$T/dlc_angles.cfg" > "$T/ph.plant" 2> "$T/ph.plant.err"
+prc=$?
+steerd_stop
+sed -n '/^plant_mode=/q;p' "$T/ph.plant" > "$T/ph.plant.report"
+sed -n '/^plant_mode=/q;p' "$T/ph.local" > "$T/ph.local.report"
+check hil_strategy_lockstep_equals_local "plant rc=$prc, steerd aws_strategy=$(kv "$T/ph.steerd" aws_strategy), plant_aws_strategy=$(kv "$T/ph.local" plant_aws_strategy), rear_authority_min=$(kv "$T/ph.plant" rear_authority_min) max_rear_steer_deg=$(kv "$T/ph.plant" max_rear_steer_deg); $(diff "$T/ph.local.report" "$T/ph.plant.report" | head -n 6 | tr '\n' ' ')" \
+  eval '[ "$prc" = 0 ] && cmp -s "$T/ph.local.report" "$T/ph.plant.report" && [ "$(kv "$T/ph.steerd" aws_strategy)" = phase ] &&
+        [ "$(kv "$T/ph.local" plant_aws_strategy)" = phase ] && [ "$(kv "$T/ph.plant" rear_authority_min)" = -0.2500 ] &&
+        ! cmp -s "$T/ph.plant.report" "$T/dlc.plant.report"'
 
 # ---------------------------------------------------------------------------
 # 5. every E2E fault, lockstep (deterministic counts): 8 s of the turn with 4 %

@@ -18,7 +18,7 @@ README_DLC=3.344342,2.802952,3.716595,3.327223,3.000874,4.473661,4.272850,5.1923
 run help_steersim - - -- $S --help
 for c in turn dlc slc; do run help_steersim_$c - - -- $S $c --help; done
 run help_steeropt - - -- $O --help
-for c in turn dlc calibrate sweep sphere; do run help_steeropt_$c - - -- $O $c --help; done
+for c in turn dlc calibrate sweep strategies sphere; do run help_steeropt_$c - - -- $O $c --help; done
 run help_steerd - - -- $SD --help
 run help_steerplant - - -- $P --help
 run help_ms_dbcgen - - -- $B/ms_dbcgen --help
@@ -54,6 +54,10 @@ run steeropt_dlc_study_run6 - "$DLC_FILES" -- $O dlc --config tests/regress/run6
 run steeropt_calibrate - '@D/calibrated.txt @D/generations.csv' -- $O calibrate --pop 8 --max-gen 2 --polish 12 --threads 2 --quiet --out @D
 run steeropt_sweep - '@D/sweep.csv @D/tradeoff.svg' -- $O sweep --b1 0.4,0.7 --pop 8 --max-gen 3 --threads 2 --quiet --out @D
 run steeropt_sweep_dlcga - '@D/sweep.csv' -- $O sweep --b1 0.5 --pop 6 --max-gen 2 --dlc-gens 2 --threads 2 --quiet --out @D
+run steeropt_strategies_given - '@D/strategies.csv' -- $O strategies --params $README_DLC --threads 2 --quiet --out @D
+run steeropt_strategies_ga - '@D/strategies.csv' -- $O strategies --strategies fade-high,phase --pop 6 --max-gen 2 --polish 20 --threads 2 --quiet --out @D
+run steersim_dlc_phase - - -- $S dlc --strategy phase
+run steerplant_dlc_local_phase - - -- $P dlc --mode local --strategy phase --config tests/regress/dlc_angles.cfg
 run steeropt_sphere - '@D/generations.csv @D/checkpoint.txt' -- $O sphere --max-gen 40 --pop 12 --seed 7 --threads 2 --quiet --out @D
 
 # ---- the HIL plant's figures (README "HIL bench on SocketCAN"; tests/hil/hil_guest.sh
