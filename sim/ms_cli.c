@@ -1,6 +1,9 @@
 /* ms_cli.c - the shared command-line layer, see ms_cli.h. */
 #include "ms_cli.h"
 
+#include "ms_atomic_file.h"
+#include "ms_textfile.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -8,8 +11,31 @@
 
 int ms_cli_bad_value(const char *prog, const char *opt, const char *val, const char *allowed)
 {
-    fprintf(stderr, "%s: %s = '%s' is not allowed (allowed: %s)\n", prog, opt, val ? val : "(missing)", allowed);
+    char vis[600];
+    fprintf(stderr, "%s: %s = '%s' is not allowed (allowed: %s)\n", prog, opt,
+            val ? ms_text_visible(val, vis, sizeof vis) : "(missing)", allowed);
     return MS_CLI_USAGE;
+}
+
+int ms_cli_args_ok(const char *prog, int argc, char **argv)
+{
+    char err[600];
+    if (ms_text_args_ok(argc, argv, err, sizeof err) == 0)
+        return 0;
+    fprintf(stderr, "%s: %s\n", prog, err);
+    return MS_CLI_USAGE;
+}
+
+int ms_cli_outputs_ok(const char *prog, const char *const *paths, const char *const *opts, size_t n)
+{
+    for (size_t k = 0; k < n; k++) {
+        char why[400];
+        if (paths[k] && ms_atomic_check_target(paths[k], why, sizeof why) != 0) {
+            fprintf(stderr, "%s: %s: %s: %s\n", prog, opts[k], paths[k], why);
+            return MS_CLI_USAGE;
+        }
+    }
+    return 0;
 }
 
 int ms_cli_number(const char *prog, const char *opt, const char *s, double lo, double hi, const char *allowed,
@@ -20,12 +46,8 @@ int ms_cli_number(const char *prog, const char *opt, const char *s, double lo, d
         snprintf(range, sizeof range, "a number in %g .. %g", lo, hi);
         allowed = range;
     }
-    if (!s || !*s)
-        return ms_cli_bad_value(prog, opt, s, allowed);
-    char *end;
-    errno = 0;
-    const double x = strtod(s, &end);
-    if (end == s || *end || errno == ERANGE || !isfinite(x) || x < lo || x > hi)
+    double x = 0.0;
+    if (!s || ms_text_number(s, &x) != 0 || x < lo || x > hi)   /* the one decimal grammar */
         return ms_cli_bad_value(prog, opt, s, allowed);
     *out = x;
     return 0;
@@ -39,34 +61,16 @@ int ms_cli_u64(const char *prog, const char *opt, const char *s, uint64_t lo, ui
         snprintf(range, sizeof range, "an integer in %llu .. %llu", (unsigned long long)lo, (unsigned long long)hi);
         allowed = range;
     }
-    if (!s || !*s || s[0] == '-' || s[0] == '+')
+    uint64_t x = 0;
+    if (!s || ms_text_uint(s, lo, hi, &x) != 0)   /* decimal digits only */
         return ms_cli_bad_value(prog, opt, s, allowed);
-    char *end;
-    errno = 0;
-    const unsigned long long x = strtoull(s, &end, 10);
-    if (errno || end == s || *end || x < lo || x > hi)
-        return ms_cli_bad_value(prog, opt, s, allowed);
-    *out = (uint64_t)x;
+    *out = x;
     return 0;
 }
 
 int ms_cli_numbers(const char *s, double *v, int max)
 {
-    int n = 0;
-    const char *p = s;
-    for (;;) {
-        if (n == max)
-            return -1;
-        char *end;
-        errno = 0;
-        v[n] = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(v[n]) || (*end != ',' && *end != '\0'))
-            return -1;
-        n++;
-        if (*end == '\0')
-            return n;
-        p = end + 1;
-    }
+    return ms_text_numbers(s, v, max);
 }
 
 int ms_cli_choice(const char *choices, const char *v)
@@ -123,6 +127,8 @@ static int parse_one(const char *prog, const ms_opt *p, const char *o, const cha
 int ms_cli_parse(const char *prog, int argc, char **argv, int first, const ms_opt *opts, size_t n,
                  void (*help)(FILE *f, const void *ctx), const void *help_ctx, bool *seen)
 {
+    if (ms_cli_args_ok(prog, argc, argv))
+        return MS_CLI_USAGE;
     for (int i = first; i < argc; i++) {
         const char *o = argv[i];
         if (help && (!strcmp(o, "--help") || !strcmp(o, "-h"))) {
@@ -161,6 +167,8 @@ int ms_cli_dispatch(const char *prog, int argc, char **argv, const ms_cli_comman
         usage(stderr);
         return MS_CLI_USAGE;
     }
+    if (ms_cli_args_ok(prog, argc, argv))
+        return MS_CLI_USAGE;
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         usage(stdout);
         return 0;

@@ -1,7 +1,6 @@
 /* ms_nodecfg.c - the node's settings file, see ms_nodecfg.h. */
 #include "ms_nodecfg.h"
 
-#include <errno.h>
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,18 +10,117 @@
 #include "ms_steercfg.h"
 #include "ms_textfile.h"
 
+static const char *const keys[] = {"max_angles_mdeg", "demand_timeout_us", "speed_timeout_us", "max_delta",
+                                   "heartbeat_period_us"};
+#define N_KEYS (sizeof keys / sizeof keys[0])
+
 /* An integer lo..hi; 0, or -1 with "field: 'text' is not an integer in [lo, hi]". */
 static int parse_range(const char *field, const char *s, uint64_t lo, uint64_t hi, uint64_t *out, char *err,
                        size_t errlen)
 {
-    char *end;
-    errno = 0;
-    const unsigned long long v = strtoull(s, &end, 10);
-    if (errno || end == s || *end || s[0] == '-' || v < lo || v > hi) {
+    if (ms_text_uint(s, lo, hi, out) != 0) {
         snprintf(err, errlen, "%s: '%s' is not an integer in [%" PRIu64 ", %" PRIu64 "]", field, s, lo, hi);
         return -1;
     }
-    *out = v;
+    return 0;
+}
+
+int ms_nodecfg_parse(const char *text, const char *name, unsigned n_axles, ms_steer_params *par, ms_node_cfg *ncfg,
+                     int32_t *mdeg, bool *had_angles, char *err, size_t errlen)
+{
+    if (n_axles < 1 || n_axles > MS_MAX_AXLES) {
+        snprintf(err, errlen, "%s: %u axles (allowed: 1..%d)", name, n_axles, MS_MAX_AXLES);
+        return -1;
+    }
+    ms_steer_params p = *par;
+    ms_node_cfg c = *ncfg;
+    int32_t m[2 * MS_MAX_AXLES];
+    bool angles = false;
+    unsigned seen[N_KEYS] = {0};
+    ms_aws_keys aws;   /* the strategy's keys apply together at the end (order-independent) */
+    ms_aws_keys_init(&aws);
+    unsigned aws_idx = 0;
+    const char *pos = text;
+    char line[1024];
+    int lineno = 0, got;
+    while ((got = ms_text_next_line(&pos, line, sizeof line)) != 0) {
+        lineno++;
+        if (got < 0) {
+            snprintf(err, errlen, "%s:%d: line longer than %zu characters", name, lineno, sizeof line - 1);
+            return -1;
+        }
+        char *hash = strchr(line, '#');
+        if (hash)
+            *hash = '\0';
+        char *s = ms_text_trim(line), *key, *val;
+        if (!*s)
+            continue;
+        if (ms_text_key_value(s, &key, &val) != 0) {
+            snprintf(err, errlen, "%s:%d: expected 'key = value', got '%s'", name, lineno, s);
+            return -1;
+        }
+        char field[1400];   /* name + key: long enough that nothing is cut */
+        snprintf(field, sizeof field, "%.256s:%d: %.1000s", name, lineno, key);
+        if (ms_aws_is_key(key, &aws_idx)) {
+            if (ms_aws_keys_parse(&aws, aws_idx, (unsigned)lineno, val, field, err, errlen) != 0)
+                return -1;
+            continue;
+        }
+        size_t k = 0;
+        while (k < N_KEYS && strcmp(key, keys[k]))
+            k++;
+        if (k == N_KEYS) {
+            snprintf(err, errlen, "%s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, speed_timeout_us, "
+                                  "max_delta, heartbeat_period_us, aws_strategy, aws_fade_start_kmh, "
+                                  "aws_fade_end_kmh, aws_hysteresis_kmh, aws_inphase_start_kmh, aws_inphase_end_kmh, "
+                                  "aws_inphase_gain)", field);
+            return -1;
+        }
+        if (seen[k]) {
+            snprintf(err, errlen, "%s: given twice (first on line %u)", field, seen[k]);
+            return -1;
+        }
+        seen[k] = (unsigned)lineno;
+        uint64_t v = 0;
+        switch (k) {
+        case 0:
+            {
+                char why[600];
+                if (ms_steercfg_parse_mdeg(val, n_axles, m, why, sizeof why) != 0)   /* the one angle policy */
+                    return ms_text_errf(err, errlen, "%s: %s", field, why);
+            }
+            angles = true;
+            break;
+        case 1:
+            if (parse_range(field, val, 1000, 10000000, &v, err, errlen))
+                return -1;
+            p.demand_timeout_us = (uint32_t)v;
+            break;
+        case 2:
+            if (parse_range(field, val, 1000, 10000000, &v, err, errlen))
+                return -1;
+            p.speed_timeout_us = (uint32_t)v;
+            break;
+        case 3:
+            if (parse_range(field, val, 1, 15, &v, err, errlen))
+                return -1;
+            c.max_delta = (uint8_t)v;
+            break;
+        default:
+            if (parse_range(field, val, 1000, 10000000, &v, err, errlen))
+                return -1;
+            c.heartbeat_period_us = (uint32_t)v;
+            break;
+        }
+    }
+    if (ms_aws_keys_apply(&aws, &p, name, err, errlen) != 0)
+        return -1;
+    *par = p;
+    *ncfg = c;
+    if (angles) {
+        memcpy(mdeg, m, 2u * n_axles * sizeof *mdeg);
+        *had_angles = true;
+    }
     return 0;
 }
 
@@ -32,65 +130,9 @@ int ms_nodecfg_load(const char *path, unsigned n_axles, ms_steer_params *par, ms
     char *text = ms_read_text_file(path, err, errlen);
     if (!text)
         return -1;
-    const char *pos = text;
-    char line[1024];
-    int lineno = 0, rc = 0, got;
-    ms_aws_keys aws;   /* the strategy's keys apply together at the end (order-independent) */
-    ms_aws_keys_init(&aws);
-    unsigned aws_idx = 0;
-    while (rc == 0 && (got = ms_text_next_line(&pos, line, sizeof line)) != 0) {
-        lineno++;
-        if (got < 0) {
-            snprintf(err, errlen, "%s:%d: line longer than %zu characters", path, lineno, sizeof line - 1);
-            rc = -1;
-            break;
-        }
-        char *hash = strchr(line, '#');
-        if (hash)
-            *hash = '\0';
-        char *s = ms_text_trim(line), *key, *val;
-        if (!*s)
-            continue;
-        if (ms_text_key_value(s, &key, &val) != 0) {
-            snprintf(err, errlen, "%s:%d: expected 'key = value'", path, lineno);
-            rc = -1;
-            break;
-        }
-        char field[1400];  /* path + key: long enough that nothing is cut */
-        snprintf(field, sizeof field, "%.256s:%d: %.1000s", path, lineno, key);
-        uint64_t v = 0;
-        if (!strcmp(key, "max_angles_mdeg")) {
-            char why[600];
-            if (ms_steercfg_parse_mdeg(val, n_axles, mdeg, why, sizeof why) != 0) {
-                snprintf(err, errlen, "%s: %s", field, why);
-                rc = -1;
-            } else {
-                *had_angles = true;
-            }
-        } else if (!strcmp(key, "demand_timeout_us")) {
-            if (!(rc = parse_range(field, val, 1000, 10000000, &v, err, errlen)))
-                par->demand_timeout_us = (uint32_t)v;
-        } else if (!strcmp(key, "speed_timeout_us")) {
-            if (!(rc = parse_range(field, val, 1000, 10000000, &v, err, errlen)))
-                par->speed_timeout_us = (uint32_t)v;
-        } else if (!strcmp(key, "max_delta")) {
-            if (!(rc = parse_range(field, val, 1, 15, &v, err, errlen)))
-                ncfg->max_delta = (uint8_t)v;
-        } else if (!strcmp(key, "heartbeat_period_us")) {
-            if (!(rc = parse_range(field, val, 1000, 10000000, &v, err, errlen)))
-                ncfg->heartbeat_period_us = (uint32_t)v;
-        } else if (ms_aws_is_key(key, &aws_idx)) {
-            rc = ms_aws_keys_parse(&aws, aws_idx, (unsigned)lineno, val, field, err, errlen);
-        } else {
-            snprintf(err, errlen, "%s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, "
-                                  "speed_timeout_us, max_delta, heartbeat_period_us, aws_strategy, "
-                                  "aws_fade_start_kmh, aws_fade_end_kmh, aws_hysteresis_kmh, aws_inphase_start_kmh, "
-                                  "aws_inphase_end_kmh, aws_inphase_gain)", field);
-            rc = -1;
-        }
-    }
-    if (rc == 0)
-        rc = ms_aws_keys_apply(&aws, par, path, err, errlen);
+    char vis[512];
+    const int rc = ms_nodecfg_parse(text, ms_text_visible(path, vis, sizeof vis), n_axles, par, ncfg, mdeg,
+                                    had_angles, err, errlen);
     free(text);
     return rc;
 }

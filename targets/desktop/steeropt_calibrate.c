@@ -47,8 +47,9 @@ static int calib_report(app *a, const ms_ga *ga, const char *dir)
     for (unsigned i = 0; i < MS_CALIB_FIGURES; i++)
         printf("%-16s %12.4f %12.4f %12.4f %12.4f\n", ms_calib_figure_name(i), ms_calib_target[i], fig[i],
                fig[i] - ms_calib_target[i], figc[i]);
-    char path[1100];
-    path_in(path, sizeof path, dir, "calibrated.txt");
+    char path[PATH_CAP];
+    if (path_in(path, sizeof path, dir, "calibrated.txt"))
+        return -1;
     ms_atomic_file af; /* temp + fsync + rename: a reader never sees half a file */
     if (ms_atomic_open(&af, path) != 0)
         return -1;
@@ -102,7 +103,9 @@ int cmd_calibrate(int argc, char **argv)
     ms_ga_problem p;
     ms_prob_calib_problem(&ca.cal, &p);
     app a;
-    app_init(&a, "calibrate", &c, &p, ms_calib_gene_name, calib_report, &ca);
+    if (app_init(&a, "calibrate", &c, &p, ms_calib_gene_name, calib_report, &ca))
+        return 1;
+    a.files[0] = "calibrated.txt";
     return run_ga(&a, &c, "build/steeropt-calibrate");
 }
 

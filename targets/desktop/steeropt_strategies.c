@@ -8,6 +8,7 @@
  * when it ends without one, the same bounded refinement (--polish).  With
  * --params every strategy drives the one given function instead (the same
  * open-loop input). */
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -281,20 +282,43 @@ int cmd_strategies(int argc, char **argv)
         return USAGE_ERR;
     if (s->c.vehicle->n_axles != 4)
         return need_4_axles();
+    if (!s->po.lp_given) {
+        /* the GA settings against the lane-change problem before any run */
+        ms_dlc_opts o;
+        ms_dlc_opts_default(&o);
+        ms_prob_dlc d;
+        double blo, bhi;
+        ms_prob_dlc_b1_range(&o, &blo, &bhi);
+        if (!ms_prob_dlc_init_ex(&d, s->c.vehicle, &o, s->mdeg, MS_LANE_B1_FIXED_S, true, blo, bhi, NULL))
+            return need_4_axles();
+        ms_ga_problem p;
+        ms_prob_dlc_problem(&d, &p);
+        const char *field;
+        if (ms_ga_check(&s->c.set, &p, &field) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: setting %s is not allowed for the lane-change GA (%u genes)\n", field,
+                    p.n_genes);
+            return USAGE_ERR;
+        }
+    }
     const char *dir = s->c.out_dir ? s->c.out_dir : "build/steeropt-strategies";
-    if (make_out_dir(dir))
+    ms_outdir od;
+    if (open_out_dir(&od, "--out", dir, s->c.quiet))
         return 1;
     const unsigned threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
-    if (ms_ga_pool_start(&s->pool, threads))
+    if (ms_ga_pool_start(&s->pool, threads)) {
+        ms_outdir_close(&od);
         return 1;
+    }
     stop_on_signals();
     int rc = 0;
     const double t0 = now_s();
     for (int k = 0; k < s->sl.n && rc == 0; k++)
         rc = run_strategy(s, k);
     ms_ga_pool_stop(&s->pool);
-    if (rc)
+    if (rc) {
+        ms_outdir_close(&od);
         return stop_requested() ? 130 : rc;
+    }
     const ms_ga_settings *set = &s->c.set;
     printf("problem=strategies\nsettings=pop %u, max_gen %u, %s, %s, %s, %s, seed %" PRIu64 "\nthreads=%u\n"
            "wall_s=%.3f\n",
@@ -330,10 +354,13 @@ int cmd_strategies(int argc, char **argv)
                f->turn_ok ? f->turn.radius_mm : NAN, key, f->turn_ok ? f->turn.max_slip_deg : NAN, key,
                f->turn_ok && f->turn.steady);
     }
-    char path[1100];
-    path_in(path, sizeof path, dir, "strategies.csv");
+    char path[PATH_CAP];
+    if (path_in(path, sizeof path, dir, "strategies.csv")) {
+        ms_outdir_close(&od);
+        return 1;
+    }
     if (write_csv(s, path)) {
-        fprintf(stderr, "steeropt: cannot write %s\n", path);
+        fprintf(stderr, "steeropt: %s: %s\n", path, ms_atomic_strerror(errno));
         rc = 1;
     }
     printf("strategies_csv=%s\n", path);
@@ -346,5 +373,6 @@ int cmd_strategies(int argc, char **argv)
                f->yaw_ok ? f->yaw.overshoot_pct : NAN, f->dlc.lift_off ? "yes" : "no",
                f->turn_ok ? f->turn.radius_mm : NAN, f->turn_ok ? f->turn.max_slip_deg : NAN);
     }
+    ms_outdir_close(&od);
     return rc;
 }
