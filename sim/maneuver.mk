@@ -3,6 +3,8 @@
 SIM_SRCS += sim/ms_course.c sim/ms_lanefn.c sim/ms_svg.c sim/ms_dlc.c sim/ms_plots.c
 # The yaw-rate overshoot against the bicycle steady state (steeropt strategies).
 SIM_SRCS += sim/ms_yawref.c
+# eq. 5.1 estimated from the vehicle and the course (steersim dlc --params auto, steeropt dlc --start-from-model).
+SIM_SRCS += sim/ms_lane_estimate.c
 
 # The pure tests link only the objects they test, so they build while others'
 # parts of libmssim are in progress.
@@ -33,4 +35,7 @@ $(BUILD)/bench_dlc: $(call obj,tests/maneuver/bench_dlc.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
 TESTS += $(BUILD)/tests/test_yawref
 $(BUILD)/tests/test_yawref: $(call obj,tests/maneuver/test_yawref.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
+TESTS += $(BUILD)/tests/test_lane_estimate
+$(BUILD)/tests/test_lane_estimate: $(call obj,tests/maneuver/test_lane_estimate.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)

@@ -145,11 +145,73 @@ static void draw_gene(const ms_prob_dlc *d, ms_rng *rng, double *genes, uint32_t
     genes[k] = ms_ga_uniform_grid(p, k, rng, base + lo, base + hi);
 }
 
+/* Genes of lp in d's layout. */
+static void genes_of(const ms_prob_dlc *d, const ms_lane_params *lp, double *genes)
+{
+    double *g = genes + (d->free_b1 ? 1 : 0);
+    if (d->free_b1)
+        genes[0] = lp->b1;
+    g[G_A1] = lp->a1;
+    g[G_C1] = lp->c1;
+    g[G_D1] = lp->d1;
+    g[G_A2] = lp->a2;
+    g[G_B2] = lp->b2;
+    g[G_C2] = lp->c2;
+    g[G_D2] = lp->d2;
+}
+
+bool ms_prob_dlc_seed(ms_prob_dlc *d, const ms_lane_params *lp)
+{
+    ms_lane_check why;
+    if (!lp || !ms_lane_params_validate(lp, false, &why) || (!d->free_b1 && fabs(lp->b1 - d->b1) > 1e-9))
+        return false;
+    genes_of(d, lp, d->start);
+    ms_lane_params sp = { 0.3, 0.15, 0.3, 0.15, 0.3, 0.15, 0.3, 0.15 };   /* amplitude deg, time s */
+    genes_of(d, &sp, d->spread);
+    for (unsigned k = 0; k < d->n_genes; k++) {
+        const double lo = d->start[k] - d->spread[k], hi = d->start[k] + d->spread[k];
+        if (lo < d->lo[k])
+            d->lo[k] = floor(lo * 100.0) / 100.0;
+        if (hi > d->hi[k])
+            d->hi[k] = ceil(hi * 100.0) / 100.0;
+        if (d->lo[k] < 0.0)
+            d->lo[k] = 0.0;
+    }
+    d->seeded = true;
+    d->n_init_ = 0;
+    return true;
+}
+
+/* The seeded draw: start (first individual) or start + U(-spread, spread), on the grid, the
+ * times in order. */
+static void seeded_init(ms_prob_dlc *d, ms_rng *rng, double *g, const ms_ga_problem *p)
+{
+    const bool first = d->n_init_++ == 0;
+    for (uint32_t k = 0; k < d->n_genes; k++) {
+        double v = d->start[k] + (first ? 0.0 : (2.0 * ms_rng_uniform(rng) - 1.0) * d->spread[k]);
+        v = round(v * 100.0) / 100.0;
+        g[k] = v < d->lo[k] ? d->lo[k] : v > d->hi[k] ? d->hi[k] : v;
+    }
+    (void)p;
+    double *t = g + (d->free_b1 ? 1 : 0);
+    const double b1 = d->free_b1 ? g[0] : d->b1;
+    if (t[G_D1] < b1)
+        t[G_D1] = b1;
+    if (t[G_B2] < t[G_D1])
+        t[G_B2] = t[G_D1];
+    if (t[G_D2] < t[G_B2])
+        t[G_D2] = t[G_B2];
+}
+
 static void dlc_init(void *ctx, ms_rng *rng, double *g)
 {
     ms_prob_dlc *d = ctx;
     ms_ga_problem p;
     ms_prob_dlc_problem(d, &p);
+    if (d->seeded) {
+        seeded_init(d, rng, g, &p);
+        return;
+    }
     for (uint32_t k = 0; k < d->n_genes; k++)
         draw_gene(d, rng, g, k, &p);
 }

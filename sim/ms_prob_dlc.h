@@ -70,6 +70,10 @@ typedef struct {
     unsigned n_genes;             /* MS_DLC_GENES, or MS_DLC_GENES_MAX with free_b1 */
     double margin_mm;             /* the polish's pass also needs this clearance (mm, >= 0; 0 after init) */
     double lo[MS_DLC_GENES_MAX], hi[MS_DLC_GENES_MAX], grid[MS_DLC_GENES_MAX];
+    bool seeded;                  /* the first population around start (ms_prob_dlc_seed) */
+    double start[MS_DLC_GENES_MAX];
+    double spread[MS_DLC_GENES_MAX];
+    unsigned n_init_;             /* individuals drawn so far (private to ms_prob_dlc.c) */
 } ms_prob_dlc;
 
 /* Static gene names of the thesis's 7 genes "a1", "c1", "d1", "a2", "b2", "c2", "d2". */
@@ -91,6 +95,14 @@ bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_
 bool ms_prob_dlc_init_ex(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
                          const int32_t *angles_mdeg, double b1, bool free_b1, double b1_lo, double b1_hi,
                          const ms_dlc_ranges *ranges);
+
+/* Seed the GA's first population around the eq. 5.1 parameters lp (steeropt dlc --start-from-model):
+ * the first individual is lp on the 0.01 grid, every other one lp + U(-s, s) per gene (s = 0.3 deg for
+ * the amplitudes, 0.15 s for the times) on the grid; each gene's bounds are widened to hold lp +- s (the
+ * estimate may lie outside the thesis's ranges), the times kept in order (b1 <= d1 <= b2 <= d2).  The
+ * reset mutation keeps the construction rule.  false (d unchanged) if lp is invalid or b1 is fixed and
+ * differs from lp's. */
+bool ms_prob_dlc_seed(ms_prob_dlc *d, const ms_lane_params *lp);
 
 /* Fill the GA problem description (hooks bound to d). */
 void ms_prob_dlc_problem(ms_prob_dlc *d, ms_ga_problem *p);

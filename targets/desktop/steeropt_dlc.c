@@ -11,6 +11,7 @@
 #include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
 #include "ms_dlc.h"
+#include "ms_lane_estimate.h"
 #include "ms_plots.h"
 #include "ms_prob_dlc.h"
 #include "ms_report.h"
@@ -120,10 +121,13 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     print_params("best_params", arr, dec);
     printf("b1_mode=%s\nb1_s=%.*f\n", da->d.free_b1 ? "free" : "fixed", dec, lp.b1);
     const int32_t *m = da->d.angles_mdeg;
-    printf("replay=steersim dlc --angles %g,%g,%g,%g,%g,%g,%g,%g --params %.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f%s\n",
+    char speed_opt[48] = "";   /* the default 80 km/h needs none */
+    if (fabs(da->d.opts.speed_mps * 3.6 - 80.0) > 1e-9)
+        snprintf(speed_opt, sizeof speed_opt, " --speed %.17g", da->d.opts.speed_mps * 3.6);
+    printf("replay=steersim dlc --angles %g,%g,%g,%g,%g,%g,%g,%g --params %.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f%s%s\n",
            m[0] / 1000.0, m[1] / 1000.0, m[2] / 1000.0, m[3] / 1000.0, m[4] / 1000.0, m[5] / 1000.0, m[6] / 1000.0,
            m[7] / 1000.0, dec, arr[0], dec, arr[1], dec, arr[2], dec, arr[3], dec, arr[4], dec, arr[5], dec, arr[6],
-           dec, arr[7], da->d.opts.lane_basis == MS_DLC_BASIS_TRACK ? " --lane-basis track" : "");
+           dec, arr[7], da->d.opts.lane_basis == MS_DLC_BASIS_TRACK ? " --lane-basis track" : "", speed_opt);
 
     /* the final parameters' lane-change report, as steersim dlc prints it (cost=, passed=, ...) */
     const size_t cap = (size_t)(da->d.opts.duration_s / 0.01) + 8u;
@@ -218,7 +222,7 @@ static int opt_b1_range(const char *prog, const char *opt, const char *val, void
 
 static const char dlc_help[] =
     "usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
-    "Tune eq. 5.1 until the vehicle passes the NATO double lane change at 80 km/h cleanly (the run\n"
+    "Tune eq. 5.1 until the vehicle passes the NATO double lane change at 80 km/h (--speed) cleanly (the run\n"
     "ends at the first clean pass, cost 0) with the given maximum angles (default: the thesis's\n"
     "lane-change angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).  8 genes:\n"
     "b1 is free in a range around the time the CoG reaches the course (METHOD.md 5).\n"
@@ -239,6 +243,9 @@ static const char dlc_help[] =
     "  --polish N           when the GA ends without a clean pass: at most N Nelder-Mead lane\n"
     "                       changes from its best, off the 0.01 grid, until the first clean pass\n"
     "                       (polished_params=, polished_params.txt; default 5000; 0 = the GA alone)\n"
+    "  --speed KMH          the lane change's speed (default 80, the thesis's; allowed 20 .. 120)\n"
+    "  --start-from-model   the first population around eq. 5.1 estimated from the vehicle and the\n"
+    "                       course (steersim dlc --params auto; est_* lines; docs/maneuvers.md)\n"
     "  --margin MM          the refinement's pass also needs every corner at least MM inside its\n"
     "                       lane (min_clearance_mm >= MM; default 0 = the thesis's clean pass)\n";
 
@@ -253,9 +260,9 @@ int cmd_dlc(int argc, char **argv)
     int32_t mdeg[8];
     double b1 = MS_LANE_B1_FIXED_S;
     int lane_track = 0;
-    int free_b1_flag = 0, wide = 0, b1_given = 0, range_given = 0;
+    int free_b1_flag = 0, wide = 0, b1_given = 0, range_given = 0, from_model = 0;
     uint64_t polish = MS_DLC_POLISH_DEFAULT;
-    double margin = 0.0;
+    double margin = 0.0, speed_kmh = 80.0;
     double b1_range[2] = {0.0, 0.0};
     memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     const ms_opt opts[] = {
@@ -264,6 +271,9 @@ int cmd_dlc(int argc, char **argv)
         {.name = "--polish", .kind = MS_OPT_U64, .dst = &polish, .ulo = 0, .uhi = 10000000, .flags = SO_PROBLEM},
         {.name = "--margin", .kind = MS_OPT_DOUBLE, .dst = &margin, .lo = 0.0, .hi = 1000.0, .flags = SO_PROBLEM},
         {.name = "--free-b1", .kind = MS_OPT_FLAG, .dst = &free_b1_flag, .flags = SO_PROBLEM},
+        {.name = "--start-from-model", .kind = MS_OPT_FLAG, .dst = &from_model, .flags = SO_PROBLEM},
+        {.name = "--speed", .kind = MS_OPT_DOUBLE, .dst = &speed_kmh, .lo = 20.0, .hi = 120.0,
+         .allowed = "20 .. 120 km/h", .flags = SO_PROBLEM},
         {.name = "--b1-range", .kind = MS_OPT_CUSTOM, .dst = b1_range, .parse = opt_b1_range, .flags = SO_PROBLEM,
          .given = &range_given},
         {.name = "--gene-ranges", .kind = MS_OPT_CHOICE, .dst = &wide, .allowed = "thesis, wide", .flags = SO_PROBLEM},
@@ -275,6 +285,10 @@ int cmd_dlc(int argc, char **argv)
     const int r = parse_cmdline(argc, argv, "dlc", dlc_help, opts, ARRAY_LEN(opts), &c, &h);
     if (r)
         return r == PARSED_HELP ? 0 : r;
+    if (b1_given && from_model) {
+        fprintf(stderr, "steeropt dlc: --start-from-model estimates b1; it cannot be combined with --b1\n");
+        return USAGE_ERR;
+    }
     if (b1_given && (free_b1_flag || range_given)) {
         fprintf(stderr, "steeropt dlc: --b1 fixes b1; it cannot be combined with %s\n",
                 free_b1_flag ? "--free-b1" : "--b1-range");
@@ -326,11 +340,23 @@ int cmd_dlc(int argc, char **argv)
             return 1;
         }
         polish = pol;
+        uint64_t fm = 0;   /* absent: the construction rule's population */
+        if (ms_ckpt_extra_uint(&h, "start_from_model", 0, 1, &fm, err, sizeof err) < 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
+        from_model = fm != 0;
+        speed_kmh = 80.0;   /* absent: checkpoints written before --speed, all at 80 km/h */
+        if (ms_ckpt_extra_number(&h, "speed_kmh", 20.0, 120.0, &speed_kmh, err, sizeof err) < 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
     }
     dlc_app da;
     ms_dlc_opts o;
     ms_dlc_opts_default(&o);
     o.stop_after_course = true; /* the cost is complete once every corner has left the course */
+    o.speed_mps = speed_kmh / 3.6;
     o.lane_basis = lane_track ? MS_DLC_BASIS_TRACK : MS_DLC_BASIS_WIDTH;
     if (free_b1 && !range_given)
         ms_prob_dlc_b1_range(&o, &b1_range[0], &b1_range[1]);
@@ -354,6 +380,23 @@ int cmd_dlc(int argc, char **argv)
             return USAGE_ERR;
         }
     }
+    if (from_model) {
+        /* eq. 5.1 from the vehicle and the course: the first population around it (on --resume the
+         * same estimate again, for the gene bounds it widened) */
+        ms_lane_estimate est;
+        const char *why = NULL;
+        const double t0 = now_s();
+        if (ms_lane_estimate_run(c.vehicle, mdeg, &o, true, &est, &why) != 0) {
+            fprintf(stderr, "steeropt dlc: --start-from-model: no estimate: %s\n", why);
+            return 1;
+        }
+        if (!ms_prob_dlc_seed(&da.d, &est.lp)) {
+            fprintf(stderr, "steeropt dlc: --start-from-model: the estimate is not a valid eq. 5.1 function\n");
+            return 1;
+        }
+        ms_lane_estimate_print(stdout, "est_", &est);
+        printf("est_wall_s=%.3f\n", now_s() - t0);
+    }
     ms_ga_problem p;
     ms_prob_dlc_problem(&da.d, &p);
     app a;
@@ -376,6 +419,10 @@ int cmd_dlc(int argc, char **argv)
         add_extra(&a, "gene_ranges", "wide");
     add_extra(&a, "polish", "%" PRIu64, polish);
     add_extra(&a, "margin_mm", "%s", shortest_g(g1, sizeof g1, margin));
+    if (from_model)
+        add_extra(&a, "start_from_model", "1");
+    if (speed_kmh != 80.0)
+        add_extra(&a, "speed_kmh", "%s", shortest_g(g1, sizeof g1, speed_kmh));
     da.polish = (unsigned)polish;
     da.d.margin_mm = margin;
     return run_ga(&a, &c, "build/steeropt-dlc");

@@ -16,6 +16,7 @@
 #include "ms_trace.h"
 #include "ms_vehfile.h"
 #include "ms_aws.h"
+#include "ms_lane_estimate.h"
 #include "steersim.h"
 
 static void usage(FILE *f, const void *ctx)
@@ -30,7 +31,9 @@ static void usage(FILE *f, const void *ctx)
             "options:\n"
             "  --params %s\n"
             "                     eq. 5.1 parameters, deg and s (default: the built-in example\n"
-            "                     %s, docs/maneuvers.md)\n"
+            "                     %s, docs/maneuvers.md); auto: estimated from the vehicle and\n"
+            "                     the course (bicycle-model gains, one cheap solve; est_* lines;\n"
+            "                     docs/maneuvers.md, \"The lane change from the vehicle\")\n"
             "  --angles L1,L2,L3,L4,R1,R2,R3,R4\n"
             "                     maximum wheel angles, deg, thesis signs, left turn (default: the\n"
             "                     lane-change study's -29,-16,13.7,27,-26.5,-13.6,8.39,23)\n"
@@ -68,11 +71,17 @@ static void usage(FILE *f, const void *ctx)
 typedef struct {
     bool single;
     ms_lane_params *lp;
+    bool *auto_params;   /* --params auto: estimated from the vehicle and the course */
 } params_dst;
 
 static int opt_params(const char *prog, const char *opt, const char *v, void *dst)
 {
     const params_dst *d = dst;
+    if (v && !strcmp(v, "auto")) {
+        *d->auto_params = true;
+        return 0;
+    }
+    *d->auto_params = false;
     double p[MS_LANE_N_PARAMS + 1] = { 0 };
     const int n = ms_cli_numbers(v, p, MS_LANE_N_PARAMS + 1);
     if (n != MS_LANE_N_PARAMS && !(d->single && n == 4)) {
@@ -102,7 +111,8 @@ int steersim_dlc_main(int argc, char **argv, int single)
 
     double speed_kmh = 0.0, period_ms = 0.0;
     int speed_given = 0, period_given = 0, model = 0, basis = 0;
-    params_dst pd = { o.single, &lp };
+    bool auto_params = false;
+    params_dst pd = { o.single, &lp, &auto_params };
     const ms_opt opts[] = {
         { .name = "--params", .kind = MS_OPT_CUSTOM, .dst = &pd, .parse = opt_params },
         { .name = "--angles", .kind = MS_OPT_STRING, .dst = &angles },
@@ -175,6 +185,20 @@ int steersim_dlc_main(int argc, char **argv, int single)
     }
     have_angles = have_angles || file_angles;
     o.steer_params = &spar;
+    if (auto_params) {
+        ms_lane_estimate est;
+        const char *ewhy = NULL;
+        if (ms_lane_estimate_run(&vp, have_angles ? angles_mdeg : NULL, &o, true, &est, &ewhy) != 0) {
+            fprintf(stderr, "steersim %s: --params auto: no estimate: %s\n", cmd, ewhy);
+            return 1;
+        }
+        lp = est.lp;
+        if (o.single) {   /* the first bracket alone */
+            lp.a2 = lp.c2 = 0.0;
+            lp.b2 = lp.d2 = 0.0;
+        }
+        ms_lane_estimate_print(stdout, "est_", &est);
+    }
     ms_lane_check why;
     if (!ms_lane_params_validate(&lp, o.single, &why)) {
         double pv[MS_LANE_N_PARAMS];

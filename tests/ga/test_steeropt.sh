@@ -342,3 +342,30 @@ if [ $rc = 2 ] && grep -q "^steeropt strategies: --strategies = 'fade,sideways' 
 else
   fail strategies_bad_list_named "exit $rc/$rc2: $(cat "$T/e5" "$T/e6")"
 fi
+
+# 13. steeropt dlc --start-from-model: the estimate of eq. 5.1 from the vehicle and the course
+# (sim/ms_lane_estimate.h) seeds the first population (its first individual is the estimate on the
+# 0.01 grid); at 50 km/h (--speed) the estimate passes by itself, so the run ends after generation 0.
+$SO dlc --speed 50 --start-from-model --pop 6 --max-gen 3 --polish 0 --seed 3 --threads 2 --quiet \
+  --out "$T/sm" > "$T/sm.txt" 2> "$T/sm.err"; rc=$?
+est=$(key "$T/sm.txt" est_params)
+row=$(sed -n 2p "$T/sm/generations.csv" | cut -d, -f8-)
+want=$(echo "$est" | awk -F, '{printf "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f", $2, $1, $3, $4, $5, $6, $7, $8}')
+got=$(echo "$row" | awk -F, '{printf "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f", $1, $2, $3, $4, $5, $6, $7, $8}')
+if [ $rc -eq 0 ] && [ -n "$est" ] && [ "$got" = "$want" ] && [ "$(key "$T/sm.txt" generations)" = 0 ] \
+   && [ "$(key "$T/sm.txt" ga_passed)" = 1 ] && key "$T/sm.txt" replay | grep -q -- '--speed 50$' \
+   && grep -q '^extra start_from_model 1$' "$T/sm/checkpoint.txt" && grep -q '^extra speed_kmh 50$' "$T/sm/checkpoint.txt"; then
+  pass dlc_start_from_model_seeds_the_estimate
+else
+  fail dlc_start_from_model_seeds_the_estimate "exit $rc est '$est' first '$got' want '$want' $(head -2 "$T/sm.err")"
+fi
+# the same seed on 1 and 2 threads; resume refuses the problem option; --b1 with it is refused
+$SO dlc --start-from-model --pop 6 --max-gen 2 --polish 0 --seed 4 --threads 1 --quiet --out "$T/sm1" > "$T/sm1.txt" 2>&1
+$SO dlc --start-from-model --pop 6 --max-gen 2 --polish 0 --seed 4 --threads 2 --quiet --out "$T/sm2" > "$T/sm2.txt" 2>&1
+$SO dlc --start-from-model --b1 3.25 --quiet --out "$T/sm3" > /dev/null 2> "$T/sm3.err"; rc3=$?
+if cmp -s "$T/sm1/generations.csv" "$T/sm2/generations.csv" && [ -n "$(key "$T/sm1.txt" est_params)" ] \
+   && [ $rc3 = 2 ] && grep -q 'cannot be combined with --b1' "$T/sm3.err"; then
+  pass dlc_start_from_model_threads_and_usage
+else
+  fail dlc_start_from_model_threads_and_usage "exit $rc3: $(cat "$T/sm3.err")"
+fi

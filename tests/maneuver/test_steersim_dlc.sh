@@ -99,3 +99,24 @@ if command -v chromium > /dev/null; then
 else
   skip svg_dlc_renders_chromium "chromium not installed (apt-get install chromium)"
 fi
+
+# --params auto: eq. 5.1 estimated from the vehicle and the course (sim/ms_lane_estimate.h): the
+# est_* lines, the run uses est_params (the report's params= line), the solve converged, and it is
+# the same estimate for the same vehicle file; the single lane change drives the first bracket only.
+"$S" dlc --params auto > "$T/auto.txt" 2> "$T/auto.err"; rc=$?
+kv() { grep "^$1=" "$2" | head -1 | cut -d= -f2-; }
+est=$(kv est_params "$T/auto.txt")
+"$S" dlc --params "$est" > "$T/auto2.txt" 2>/dev/null
+"$S" dlc --params auto --vehicle data/ref8x8.veh > "$T/auto3.txt" 2>/dev/null
+"$S" slc --params auto > "$T/auto_slc.txt" 2>/dev/null; rc_slc=$?
+if [ $rc -le 1 ] && [ -n "$est" ] && [ "$(kv est_solved "$T/auto.txt")" = 1 ] \
+   && [ "$(kv cost "$T/auto.txt")" = "$(kv cost "$T/auto2.txt")" ] && [ -n "$(kv cost "$T/auto.txt")" ] \
+   && [ "$(kv est_params "$T/auto3.txt")" = "$est" ] && [ -n "$(kv est_lat_acc_gain_mps2_per_deg "$T/auto.txt")" ] \
+   && [ $rc_slc -le 1 ] && [ -n "$(kv est_params "$T/auto_slc.txt")" ]; then
+  pass dlc_params_auto
+else
+  fail dlc_params_auto "rc $rc/$rc_slc est '$est' cost $(kv cost "$T/auto.txt") vs $(kv cost "$T/auto2.txt"): $(head -2 "$T/auto.err")"
+fi
+"$S" dlc --params auto --angles 0,0,0,0,0,0,0,0 > /dev/null 2> "$T/auto_bad.err"; rc=$?
+if [ $rc -ne 0 ] && grep -q "steersim dlc: " "$T/auto_bad.err"; then pass dlc_params_auto_refused; else
+  fail dlc_params_auto_refused "rc $rc: $(cat "$T/auto_bad.err")"; fi

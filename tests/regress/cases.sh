@@ -57,6 +57,9 @@ run steeropt_sweep_dlcga - '@D/sweep.csv' -- $O sweep --b1 0.5 --pop 6 --max-gen
 run steeropt_strategies_given - '@D/strategies.csv' -- $O strategies --params $README_DLC --threads 2 --quiet --out @D
 run steeropt_strategies_ga - '@D/strategies.csv' -- $O strategies --strategies fade-high,phase --pop 6 --max-gen 2 --polish 20 --threads 2 --quiet --out @D
 run steersim_dlc_phase - - -- $S dlc --strategy phase
+run steersim_dlc_auto - - -- $S dlc --params auto
+run steersim_dlc_auto_50 - - -- $S dlc --params auto --speed 50
+run steeropt_dlc_from_model - '@D/best_params.txt @D/generations.csv' -- $O dlc --start-from-model --pop 6 --max-gen 2 --polish 20 --threads 2 --quiet --out @D
 run steerplant_dlc_local_phase - - -- $P dlc --mode local --strategy phase --config tests/regress/dlc_angles.cfg
 run steeropt_sphere - '@D/generations.csv @D/checkpoint.txt' -- $O sphere --max-gen 40 --pop 12 --seed 7 --threads 2 --quiet --out @D
 
