@@ -120,3 +120,22 @@ fi
 "$S" dlc --params auto --angles 0,0,0,0,0,0,0,0 > /dev/null 2> "$T/auto_bad.err"; rc=$?
 if [ $rc -ne 0 ] && grep -q "steersim dlc: " "$T/auto_bad.err"; then pass dlc_params_auto_refused; else
   fail dlc_params_auto_refused "rc $rc: $(cat "$T/auto_bad.err")"; fi
+
+# The example vehicles (data/example6x6.veh, data/example12x12.veh): valid vehicle files that
+# turn steadily at 10 km/h and run the lane change; the estimate alone passes it at 40 km/h on
+# them as on the reference 8x8 and fails at 80 km/h (docs/maneuvers.md, "Where it works").
+A6=-27,-8,20,-23,-6,16
+A12=-27,-18,-9,9,18,27,-23,-15,-7.5,7.5,15,23
+for case in "example6x6 $A6" "example12x12 $A12" "ref8x8 -29,-16,13.7,27,-26.5,-13.6,8.39,23"; do
+  set -- $case
+  "$S" turn --vehicle data/$1.veh --angles $2 > "$T/$1.turn" 2>&1; rt=$?
+  "$S" dlc --vehicle data/$1.veh --angles $2 --params auto --speed 40 > "$T/$1.40" 2>&1; r40=$?
+  "$S" dlc --vehicle data/$1.veh --angles $2 --params auto > "$T/$1.80" 2>&1; r80=$?
+  if [ $rt = 0 ] && [ "$(kv steady "$T/$1.turn")" = 1 ] && [ $r40 = 0 ] && [ "$(kv passed "$T/$1.40")" = 1 ] \
+     && [ "$(kv est_solved "$T/$1.40")" = 1 ] && [ $r80 = 0 ] && [ "$(kv passed "$T/$1.80")" = 0 ] \
+     && [ "$(kv status "$T/$1.80")" = ok ]; then
+    pass vehicle_${1}_turns_and_estimate_passes_at_40
+  else
+    fail vehicle_${1}_turns_and_estimate_passes_at_40 "turn rc $rt steady=$(kv steady "$T/$1.turn"); 40 km/h rc $r40 passed=$(kv passed "$T/$1.40"); 80 km/h rc $r80 passed=$(kv passed "$T/$1.80")"
+  fi
+done
