@@ -629,7 +629,7 @@ static void test_aws_strategies(void)
     MS_CHECK_EQ_INT(ms_steer_rear_authority(&s), MS_Q29_ONE);
     const double slope = tl_schedule_slope(&p), hyst = p.aws_hysteresis_mps / TL_Q16;
     MS_CHECK_NEAR(slope / 3.6, 1.0 / 20.0, 1e-6);   /* the fade's 1 per 20 km/h is the steeper */
-    ms_steer_output o, prev;
+    ms_steer_output o = { 0 }, prev = { 0 };   /* zeroed: cppcheck cannot see the loops always run */
     uint32_t now = 0;
     double kmh = 0;
     const double dv = 0.01;
