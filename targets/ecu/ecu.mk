@@ -58,7 +58,8 @@ ECU_STRATEGY_ID := $(if $(filter fade,$(ECU_STRATEGY)),0,$(if $(filter phase,$(E
                    (allowed: fade, phase, locked)))))
 $(ECU_BUILD)/strategy.$(ECU_STRATEGY):
 	@mkdir -p $(@D) && rm -f $(ECU_BUILD)/strategy.* && touch $@
-$(ECU_BUILD)/%/obj/targets/ecu/ecu_config.o: $(ECU_BUILD)/strategy.$(ECU_STRATEGY)
+# (explicit targets: a pattern rule without a recipe adds no prerequisite to the compile rule)
+$(foreach c,m3 m4f m0,$(ECU_BUILD)/$(c)/obj/targets/ecu/ecu_config.o): $(ECU_BUILD)/strategy.$(ECU_STRATEGY)
 $(ECU_BUILD)/%/obj/targets/ecu/ecu_config.o: ECU_CFLAGS += -DECU_AWS_STRATEGY=$(ECU_STRATEGY_ID)
 $(ECU_BUILD)/%/obj/tests/ecu/ecu_golden_main.o: ECU_CFLAGS += -Itests/golden
 $(ECU_BUILD)/%/obj/tests/ecu/ecu_bench_main.o: ECU_CFLAGS += -Itests/golden
