@@ -240,11 +240,15 @@ steerd_start ph --trigger rx --node-config "$T/phase_node.cfg" --config "$T/dlc_
 "$PLANT" dlc --can "$IF" --mode lockstep --wait-ms 10000 --config "$T/dlc_angles.cfg" > "$T/ph.plant" 2> "$T/ph.plant.err"
 prc=$?
 steerd_stop
-sed -n '/^plant_mode=/q;p' "$T/ph.plant" > "$T/ph.plant.report"
-sed -n '/^plant_mode=/q;p' "$T/ph.local" > "$T/ph.local.report"
-check hil_strategy_lockstep_equals_local "plant rc=$prc, steerd aws_strategy=$(kv "$T/ph.steerd" aws_strategy), plant_aws_strategy=$(kv "$T/ph.local" plant_aws_strategy), rear_authority_min=$(kv "$T/ph.plant" rear_authority_min) max_rear_steer_deg=$(kv "$T/ph.plant" max_rear_steer_deg); $(diff "$T/ph.local.report" "$T/ph.plant.report" | head -n 6 | tr '\n' ' ')" \
+# The rear authority is the core's own figure: the local run reports it, over the bus the plant
+# sees only the wheel commands (no frame carries it), so those two lines are compared apart:
+# the local run's must show the in-phase -0.25, and every other line must be equal.
+sed -n '/^plant_mode=/q;p' "$T/ph.plant" | grep -v '^rear_authority_m' > "$T/ph.plant.report"
+sed -n '/^plant_mode=/q;p' "$T/ph.local" | grep -v '^rear_authority_m' > "$T/ph.local.report"
+check hil_strategy_lockstep_equals_local "plant rc=$prc, steerd aws_strategy=$(kv "$T/ph.steerd" aws_strategy), plant_aws_strategy=$(kv "$T/ph.local" plant_aws_strategy), local rear_authority_min=$(kv "$T/ph.local" rear_authority_min) max_rear_steer_deg=$(kv "$T/ph.plant" max_rear_steer_deg); $(diff "$T/ph.local.report" "$T/ph.plant.report" | head -n 6 | tr '\n' ' ')" \
   eval '[ "$prc" = 0 ] && cmp -s "$T/ph.local.report" "$T/ph.plant.report" && [ "$(kv "$T/ph.steerd" aws_strategy)" = phase ] &&
-        [ "$(kv "$T/ph.local" plant_aws_strategy)" = phase ] && [ "$(kv "$T/ph.plant" rear_authority_min)" = -0.2500 ] &&
+        [ "$(kv "$T/ph.local" plant_aws_strategy)" = phase ] && [ "$(kv "$T/ph.local" rear_authority_min)" = -0.2500 ] &&
+        awk -v m="$(kv "$T/ph.plant" max_rear_steer_deg)" "BEGIN{exit !(m > 0.5)}" &&
         ! cmp -s "$T/ph.plant.report" "$T/dlc.plant.report"'
 
 # ---------------------------------------------------------------------------

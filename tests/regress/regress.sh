@@ -32,7 +32,7 @@ nfail=0
 ncase=0
 
 # Lines that measure the machine, not the program (any case).
-VOLATILE='^(wall_s|evals_per_s|plant_wall_s|plant_steps_per_s|rss_kb|rss_peak_kb|rt_mlockall|rt_sched_fifo|latency_[a-z0-9_]*)='
+VOLATILE='^(wall_s|est_wall_s|evals_per_s|plant_wall_s|plant_steps_per_s|rss_kb|rss_peak_kb|rt_mlockall|rt_sched_fifo|latency_[a-z0-9_]*)='
 
 selected() { # name: true when no pattern was given or one matches
   [ ${#pats[@]} -eq 0 ] && return 0
