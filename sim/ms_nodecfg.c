@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ms_aws.h"
 #include "ms_steercfg.h"
 #include "ms_textfile.h"
 
@@ -36,6 +37,9 @@ int ms_nodecfg_parse(const char *text, const char *name, unsigned n_axles, ms_st
     int32_t m[2 * MS_MAX_AXLES];
     bool angles = false;
     unsigned seen[N_KEYS] = {0};
+    ms_aws_keys aws;   /* the strategy's keys apply together at the end (order-independent) */
+    ms_aws_keys_init(&aws);
+    unsigned aws_idx = 0;
     const char *pos = text;
     char line[1024];
     int lineno = 0, got;
@@ -57,12 +61,19 @@ int ms_nodecfg_parse(const char *text, const char *name, unsigned n_axles, ms_st
         }
         char field[1400];   /* name + key: long enough that nothing is cut */
         snprintf(field, sizeof field, "%.256s:%d: %.1000s", name, lineno, key);
+        if (ms_aws_is_key(key, &aws_idx)) {
+            if (ms_aws_keys_parse(&aws, aws_idx, (unsigned)lineno, val, field, err, errlen) != 0)
+                return -1;
+            continue;
+        }
         size_t k = 0;
         while (k < N_KEYS && strcmp(key, keys[k]))
             k++;
         if (k == N_KEYS) {
             snprintf(err, errlen, "%s: unknown key (allowed: max_angles_mdeg, demand_timeout_us, speed_timeout_us, "
-                                  "max_delta, heartbeat_period_us)", field);
+                                  "max_delta, heartbeat_period_us, aws_strategy, aws_fade_start_kmh, "
+                                  "aws_fade_end_kmh, aws_hysteresis_kmh, aws_inphase_start_kmh, aws_inphase_end_kmh, "
+                                  "aws_inphase_gain)", field);
             return -1;
         }
         if (seen[k]) {
@@ -102,6 +113,8 @@ int ms_nodecfg_parse(const char *text, const char *name, unsigned n_axles, ms_st
             break;
         }
     }
+    if (ms_aws_keys_apply(&aws, &p, name, err, errlen) != 0)
+        return -1;
     *par = p;
     *ncfg = c;
     if (angles) {
