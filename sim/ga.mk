@@ -1,5 +1,5 @@
 # sim/ga.mk: the genetic algorithm (RNG, engine, thread pool, checkpoints, problems).
-SIM_SRCS += sim/ms_rng.c sim/ms_ga.c sim/ms_ga_pool.c sim/ms_ckpt.c
+SIM_SRCS += sim/ms_rng.c sim/ms_ga.c sim/ms_ga_pool.c sim/ms_ckpt.c sim/ms_nsga2.c
 
 GA_CORE_OBJS := $(call obj,sim/ms_rng.c sim/ms_ga.c sim/ms_ga_pool.c sim/ms_ckpt.c sim/ms_atomic_file.c sim/ms_textfile.c)
 TESTS += $(BUILD)/tests/test_ga

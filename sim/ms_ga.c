@@ -327,17 +327,18 @@ static ms_ga_status evaluate(ms_ga *ga, uint32_t first, uint32_t generation)
     return MS_GA_OK;
 }
 
-static void snap_repair(ms_ga *ga, double *g)
+void ms_ga_snap_repair(const ms_ga_problem *p, ms_rng *rng, double *g)
 {
-    const ms_ga_problem *p = &ga->prob;
     for (uint32_t k = 0; k < p->n_genes; k++)
         g[k] = ms_ga_snap(p, k, g[k]);
     if (p->repair) {
-        p->repair(p->ctx, &ga->rng, g);
+        p->repair(p->ctx, rng, g);
         for (uint32_t k = 0; k < p->n_genes; k++)
             g[k] = ms_ga_snap(p, k, g[k]);
     }
 }
+
+static void snap_repair(ms_ga *ga, double *g) { ms_ga_snap_repair(&ga->prob, &ga->rng, g); }
 
 ms_ga_status ms_ga_start(ms_ga *ga)
 {
@@ -505,12 +506,11 @@ static void pick_pair(ms_ga *ga, uint32_t h, uint32_t pair, uint32_t *a, uint32_
     *b = ga->sel[ib];
 }
 
-static uint32_t pick_cut(ms_ga *ga)
+static uint32_t pick_cut(const ms_ga_problem *p, ms_rng *rng)
 {
-    const ms_ga_problem *p = &ga->prob;
     if (p->cut_points)
-        return p->cut_points[ms_rng_below(&ga->rng, p->n_cut_points)];
-    return 1u + (uint32_t)ms_rng_below(&ga->rng, p->n_genes - 1u);
+        return p->cut_points[ms_rng_below(rng, p->n_cut_points)];
+    return 1u + (uint32_t)ms_rng_below(rng, p->n_genes - 1u);
 }
 
 static void swap_range(double *x, double *y, uint32_t from, uint32_t to)
@@ -531,18 +531,17 @@ static double sbx_betaq(double u, double beta, double eta)
     return pow(1.0 / (2.0 - u * alpha), 1.0 / (eta + 1.0));
 }
 
-static void mate(ms_ga *ga, double *c1, double *c2)
+void ms_ga_mate(const ms_ga_settings *s, const ms_ga_problem *p, ms_rng *rng, double *c1, double *c2)
 {
-    const ms_ga_problem *p = &ga->prob;
     const uint32_t n = p->n_genes;
-    switch (ga->set.mating) {
+    switch (s->mating) {
     case MS_GA_MATE_SINGLE_POINT:
-        swap_range(c1, c2, pick_cut(ga), n);
+        swap_range(c1, c2, pick_cut(p, rng), n);
         break;
     case MS_GA_MATE_TWO_POINT: {
         const uint32_t cuts = p->cut_points ? p->n_cut_points : n - 1u;
-        const uint32_t i = (uint32_t)ms_rng_below(&ga->rng, cuts);
-        uint32_t j = (uint32_t)ms_rng_below(&ga->rng, cuts - 1u);
+        const uint32_t i = (uint32_t)ms_rng_below(rng, cuts);
+        uint32_t j = (uint32_t)ms_rng_below(rng, cuts - 1u);
         if (j >= i)
             j++;
         uint32_t a = p->cut_points ? p->cut_points[i] : i + 1u;
@@ -556,8 +555,8 @@ static void mate(ms_ga *ga, double *c1, double *c2)
         break;
     }
     case MS_GA_MATE_SINGLE_STATION: {
-        const uint32_t stride = p->station_stride;
-        const uint32_t k = (uint32_t)ms_rng_below(&ga->rng, stride);
+        const uint32_t stride = p->station_stride ? p->station_stride : n / 2u;
+        const uint32_t k = (uint32_t)ms_rng_below(rng, stride);
         swap_range(c1, c2, k, k + 1u);
         if (k + stride < n)
             swap_range(c1, c2, k + stride, k + stride + 1u);
@@ -568,9 +567,9 @@ static void mate(ms_ga *ga, double *c1, double *c2)
         for (uint32_t k = 0; k < n; k++) {
             /* Draw the same number of variates for every gene so the stream's use
              * does not depend on gene values. */
-            const double u_do = ms_rng_uniform(&ga->rng);
-            const double u = ms_rng_uniform(&ga->rng);
-            const double u_swap = ms_rng_uniform(&ga->rng);
+            const double u_do = ms_rng_uniform(rng);
+            const double u = ms_rng_uniform(rng);
+            const double u_swap = ms_rng_uniform(rng);
             const double lo = p->lo[k], hi = p->hi[k];
             double y1 = c1[k], y2 = c2[k];
             if (u_do > 0.5 || fabs(y1 - y2) <= 1e-14 || hi <= lo)
@@ -581,8 +580,8 @@ static void mate(ms_ga *ga, double *c1, double *c2)
                 y2 = t;
             }
             const double d = y2 - y1;
-            const double b1 = sbx_betaq(u, 1.0 + 2.0 * (y1 - lo) / d, ga->set.sbx_eta);
-            const double b2 = sbx_betaq(u, 1.0 + 2.0 * (hi - y2) / d, ga->set.sbx_eta);
+            const double b1 = sbx_betaq(u, 1.0 + 2.0 * (y1 - lo) / d, s->sbx_eta);
+            const double b2 = sbx_betaq(u, 1.0 + 2.0 * (hi - y2) / d, s->sbx_eta);
             double o1 = 0.5 * ((y1 + y2) - b1 * d);
             double o2 = 0.5 * ((y1 + y2) + b2 * d);
             o1 = o1 < lo ? lo : (o1 > hi ? hi : o1);
@@ -616,17 +615,16 @@ static double poly_mutate(double y, double lo, double hi, double u, double eta)
     return y + dq * (hi - lo);
 }
 
-static void mutate(ms_ga *ga, double *g)
+void ms_ga_mutate(const ms_ga_settings *s, const ms_ga_problem *p, ms_rng *rng, double *g)
 {
-    const ms_ga_problem *p = &ga->prob;
-    const uint32_t n = p->n_genes, rate = ga->set.mutation_rate;
-    if (ga->set.mutation == MS_GA_MUT_POLYNOMIAL) {
+    const uint32_t n = p->n_genes, rate = s->mutation_rate;
+    if (s->mutation == MS_GA_MUT_POLYNOMIAL) {
         const double prob = (double)rate / (double)n;
         for (uint32_t k = 0; k < n; k++) {
-            const double u_do = ms_rng_uniform(&ga->rng);
-            const double u = ms_rng_uniform(&ga->rng);
+            const double u_do = ms_rng_uniform(rng);
+            const double u = ms_rng_uniform(rng);
             if (u_do < prob)
-                g[k] = poly_mutate(g[k], p->lo[k], p->hi[k], u, ga->set.pm_eta);
+                g[k] = poly_mutate(g[k], p->lo[k], p->hi[k], u, s->pm_eta);
         }
         return;
     }
@@ -635,22 +633,26 @@ static void mutate(ms_ga *ga, double *g)
     for (uint32_t k = 0; k < n; k++)
         idx[k] = k;
     for (uint32_t m = 0; m < rate; m++) {
-        const uint32_t j = m + (uint32_t)ms_rng_below(&ga->rng, n - m);
+        const uint32_t j = m + (uint32_t)ms_rng_below(rng, n - m);
         const uint32_t k = idx[j];
         idx[j] = idx[m];
         idx[m] = k;
-        if (ga->set.mutation == MS_GA_MUT_RESET) {
+        if (s->mutation == MS_GA_MUT_RESET) {
             if (p->reset_gene)
-                p->reset_gene(p->ctx, &ga->rng, g, k);
+                p->reset_gene(p->ctx, rng, g, k);
             else
-                g[k] = ms_ga_uniform_grid(p, k, &ga->rng, p->lo[k], p->hi[k]);
+                g[k] = ms_ga_uniform_grid(p, k, rng, p->lo[k], p->hi[k]);
         } else if (p->gauss_gene) {
-            p->gauss_gene(p->ctx, &ga->rng, g, k);
+            p->gauss_gene(p->ctx, rng, g, k);
         } else {
-            g[k] += (p->hi[k] - p->lo[k]) / 10.0 * ms_rng_normal(&ga->rng);
+            g[k] += (p->hi[k] - p->lo[k]) / 10.0 * ms_rng_normal(rng);
         }
     }
 }
+
+static void mate(ms_ga *ga, double *c1, double *c2) { ms_ga_mate(&ga->set, &ga->prob, &ga->rng, c1, c2); }
+
+static void mutate(ms_ga *ga, double *g) { ms_ga_mutate(&ga->set, &ga->prob, &ga->rng, g); }
 
 ms_ga_status ms_ga_step(ms_ga *ga, ms_ga_termination *term)
 {

@@ -230,6 +230,14 @@ const char *ms_ga_pairing_names(void);
 const char *ms_ga_mating_names(void);
 const char *ms_ga_mutation_names(void);
 
+/* The generation's operators on their own (NSGA-II, ms_nsga2.h, breeds with them), each drawing
+ * from rng: mate two children in place by s->mating (s->sbx_eta); mutate g by s->mutation
+ * (s->mutation_rate, s->pm_eta, the problem's reset/gauss hooks); snap every gene to its grid and
+ * bounds, run the problem's repair and snap again.  ms_ga_step uses exactly these. */
+void ms_ga_mate(const ms_ga_settings *s, const ms_ga_problem *p, ms_rng *rng, double *c1, double *c2);
+void ms_ga_mutate(const ms_ga_settings *s, const ms_ga_problem *p, ms_rng *rng, double *g);
+void ms_ga_snap_repair(const ms_ga_problem *p, ms_rng *rng, double *g);
+
 /* Helpers for problem hooks: value x snapped to gene k's grid and clamped to its bounds;
  * a uniform grid point inside [a, b] (a <= b, on gene k's grid). */
 double ms_ga_snap(const ms_ga_problem *p, uint32_t k, double x);

@@ -4,15 +4,13 @@
 #include <string.h>
 #include <unistd.h>
 
-/* Take and evaluate items until none are left; called with the mutex held. */
+/* Take and run items until none are left; called with the mutex held. */
 static void drain(ms_ga_pool *pool)
 {
     while (pool->next < pool->n && pool->rc == 0) {
         const uint32_t i = pool->next++;
-        const ms_ga_problem *p = pool->p;
         pthread_mutex_unlock(&pool->mu);
-        const int rc = p->eval(p->ctx, pool->genes + (size_t)i * p->n_genes, pool->seeds[i],
-                               &pool->out[i]);
+        const int rc = pool->item(pool->item_ctx, i);
         pthread_mutex_lock(&pool->mu);
         if (rc && pool->rc == 0)
             pool->rc = rc;
@@ -72,15 +70,12 @@ void ms_ga_pool_stop(ms_ga_pool *pool)
     pthread_mutex_destroy(&pool->mu);
 }
 
-int ms_ga_pool_batch(void *batch_ctx, const ms_ga_problem *p, const double *genes, uint32_t n,
-                     const uint64_t *seeds, ms_ga_eval *out)
+int ms_ga_pool_for(void *pool_ctx, uint32_t n, int (*item)(void *item_ctx, uint32_t i), void *item_ctx)
 {
-    ms_ga_pool *pool = batch_ctx;
+    ms_ga_pool *pool = pool_ctx;
     pthread_mutex_lock(&pool->mu);
-    pool->p = p;
-    pool->genes = genes;
-    pool->seeds = seeds;
-    pool->out = out;
+    pool->item = item;
+    pool->item_ctx = item_ctx;
     pool->n = n;
     pool->next = 0;
     pool->rc = 0;
@@ -89,12 +84,31 @@ int ms_ga_pool_batch(void *batch_ctx, const ms_ga_problem *p, const double *gene
     pool->busy++;
     drain(pool);
     pool->busy--;
-    /* Wait for workers still inside an evaluation of this batch. */
+    /* Wait for workers still inside an item of this job. */
     while (pool->busy > 0)
         pthread_cond_wait(&pool->cv_done, &pool->mu);
     const int rc = pool->rc;
     pthread_mutex_unlock(&pool->mu);
     return rc;
+}
+
+/* One GA evaluation of the batch set up by ms_ga_pool_batch (fields written before the job starts). */
+static int batch_item(void *ctx, uint32_t i)
+{
+    const ms_ga_pool *pool = ctx;
+    const ms_ga_problem *p = pool->p;
+    return p->eval(p->ctx, pool->genes + (size_t)i * p->n_genes, pool->seeds[i], &pool->out[i]);
+}
+
+int ms_ga_pool_batch(void *batch_ctx, const ms_ga_problem *p, const double *genes, uint32_t n,
+                     const uint64_t *seeds, ms_ga_eval *out)
+{
+    ms_ga_pool *pool = batch_ctx;
+    pool->p = p;
+    pool->genes = genes;
+    pool->seeds = seeds;
+    pool->out = out;
+    return ms_ga_pool_for(pool, n, batch_item, pool);
 }
 
 uint32_t ms_ga_pool_cores(void)

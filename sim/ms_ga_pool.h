@@ -26,7 +26,10 @@ typedef struct {
     pthread_cond_t cv_work, cv_done;
     uint64_t job_id;            /* incremented per batch */
     bool quit;
-    /* current batch */
+    /* current job: item(item_ctx, i) for every i < n */
+    int (*item)(void *item_ctx, uint32_t i);
+    void *item_ctx;
+    /* the current GA batch (ms_ga_pool_batch's items) */
     const ms_ga_problem *p;
     const double *genes;
     const uint64_t *seeds;
@@ -44,6 +47,11 @@ void ms_ga_pool_stop(ms_ga_pool *pool);
 /* An ms_ga_batch_fn: batch_ctx is the ms_ga_pool.  Returns the first non-zero eval status. */
 int ms_ga_pool_batch(void *batch_ctx, const ms_ga_problem *p, const double *genes, uint32_t n,
                      const uint64_t *seeds, ms_ga_eval *out);
+
+/* Run item(item_ctx, i) for every i in [0, n) on the pool's threads (the caller's too), items
+ * handed out one at a time; returns when all are done: 0, or the first non-zero item status (items
+ * not yet started are then skipped).  item must be thread-safe; results go by index. */
+int ms_ga_pool_for(void *pool, uint32_t n, int (*item)(void *item_ctx, uint32_t i), void *item_ctx);
 
 /* Number of online processors (>= 1), the default thread count. */
 uint32_t ms_ga_pool_cores(void);
