@@ -14,3 +14,8 @@ $(BUILD)/tests/test_ga_problems: $(call obj,tests/ga/test_ga_problems.c) $(LIBSI
 
 TEST_SCRIPTS += tests/ga/test_steeropt.sh
 BENCHES += tests/ga/bench_ga.sh
+
+# NSGA-II on its own (ZDT1/ZDT2, hand-checked sets, thread counts).
+TESTS += $(BUILD)/tests/test_nsga2
+$(BUILD)/tests/test_nsga2: $(call obj,tests/ga/test_nsga2.c sim/ms_nsga2.c) $(GA_CORE_OBJS)
+	$(LINK)
