@@ -136,7 +136,8 @@ size_t ms_nsga2_mem_size(const ms_ga_settings *s, const ms_nsga2_problem *p)
     const size_t N = 2u * (size_t)s->pop, n = p->base ? p->base->n_genes : 0u, m = p->n_obj;
     return 2u * (align8(N * n * sizeof(double)) + align8(N * m * sizeof(double)) + align8(N * sizeof(double)) +
                  align8(N * sizeof(uint32_t)) + align8(N * sizeof(double))) +
-           align8(N * sizeof(uint64_t)) + 3u * align8(N * sizeof(uint32_t));
+           align8(N * sizeof(uint64_t)) + 3u * align8(N * sizeof(uint32_t)) +
+           align8(((size_t)s->max_gen + 1u) * sizeof(ms_nsga2_gen_stats));
 }
 
 static int no_eval(void *ctx, const double *genes, uint64_t seed, ms_ga_eval *out)
@@ -160,6 +161,10 @@ ms_nsga2_status ms_nsga2_check(const ms_ga_settings *s, const ms_nsga2_problem *
     }
     if (p->n_obj < 1 || p->n_obj > MS_NSGA2_MAX_OBJ) {
         *field = "n_obj";
+        return MS_NSGA2_E_PROBLEM;
+    }
+    if (p->hv_ref && (p->n_obj != 2 || !isfinite(p->hv_ref[0]) || !isfinite(p->hv_ref[1]))) {
+        *field = "hv_ref";
         return MS_NSGA2_E_PROBLEM;
     }
     if (!s || s->pop < 4 || s->pop > MS_GA_MAX_POP || (s->pop % 2u)) {
@@ -196,6 +201,11 @@ ms_nsga2_status ms_nsga2_init(ms_nsga2 *a, const ms_ga_settings *s, const ms_nsg
         a->base.station_stride = a->base.n_genes / 2u;
     a->prob = *p;
     a->prob.base = &a->base;
+    if (p->hv_ref) {
+        a->hv_ref[0] = p->hv_ref[0];
+        a->hv_ref[1] = p->hv_ref[1];
+        a->prob.hv_ref = a->hv_ref;
+    }
     a->par = par;
     a->par_ctx = par_ctx;
     const size_t N = 2u * (size_t)s->pop, n = a->base.n_genes, m = p->n_obj;
@@ -215,6 +225,7 @@ ms_nsga2_status ms_nsga2_init(ms_nsga2 *a, const ms_ga_settings *s, const ms_nsg
     CARVE(a->order, uint32_t, N);
     CARVE(a->count, uint32_t, N);
     CARVE(a->front, uint32_t, N);
+    CARVE(a->hist, ms_nsga2_gen_stats, (size_t)s->max_gen + 1u);
 #undef CARVE
     return MS_NSGA2_OK;
 }
@@ -316,6 +327,7 @@ ms_nsga2_status ms_nsga2_start(ms_nsga2 *a)
         return st;
     survive(a, P, P);
     a->started = true;
+    ms_nsga2_record_stats(a);
     return MS_NSGA2_OK;
 }
 
@@ -357,6 +369,7 @@ ms_nsga2_status ms_nsga2_step(ms_nsga2 *a)
         return st;
     survive(a, 2u * P, P);
     a->generation++;
+    ms_nsga2_record_stats(a);
     return MS_NSGA2_OK;
 }
 
@@ -382,4 +395,21 @@ uint32_t ms_nsga2_front(const ms_nsga2 *a, uint32_t *idx)
         idx[j] = i;
     }
     return cnt;
+}
+
+void ms_nsga2_record_stats(ms_nsga2 *a)
+{
+    ms_nsga2_gen_stats *h = &a->hist[a->generation];
+    /* scratch after survival: front[] for the members, s_viol / s_crowd for their objectives */
+    const uint32_t m = ms_nsga2_front(a, a->front);
+    h->front_size = m;
+    h->evaluations = a->evaluations;
+    h->hypervolume = 0.0;
+    if (!a->prob.hv_ref)
+        return;
+    for (uint32_t k = 0; k < m; k++) {
+        a->s_viol[k] = ms_nsga2_obj(a, a->front[k])[0];
+        a->s_crowd[k] = ms_nsga2_obj(a, a->front[k])[1];
+    }
+    h->hypervolume = ms_nsga2_hypervolume2(a->s_viol, a->s_crowd, m, a->hv_ref[0], a->hv_ref[1], a->order);
 }

@@ -63,7 +63,17 @@ typedef struct {
      * seed = its private stream.  Thread-safe; non-zero return = fatal error. */
     int (*eval)(void *ctx, const double *genes, uint64_t seed, double *obj, double *violation);
     void *ctx;
+    /* The reference point of the per-generation hypervolume (n_obj == 2 only; NULL: none). */
+    const double *hv_ref;
 } ms_nsga2_problem;
+
+/* What one generation left: the size of the feasible non-dominated front, its hypervolume
+ * against problem->hv_ref (0 without one), the evaluations so far. */
+typedef struct {
+    uint32_t front_size;
+    double hypervolume;
+    uint64_t evaluations;
+} ms_nsga2_gen_stats;
 
 /* Run item(item_ctx, i) for every i < n, in any order and on any thread; 0, or the first
  * non-zero item status.  ms_ga_pool_for (ms_ga_pool.h) is one; NULL = serial, in order. */
@@ -83,6 +93,7 @@ typedef struct {
     uint64_t evaluations;
     bool started;
     uint32_t eval_first;        /* first slot of the batch being evaluated */
+    double hv_ref[2];           /* copy of *prob.hv_ref */
     /* caller memory, carved by ms_nsga2_init: 2P slots (0..P-1 the population, P..2P-1 offspring) */
     double *genes;              /* 2P x n_genes */
     double *obj;                /* 2P x n_obj */
@@ -90,6 +101,7 @@ typedef struct {
     uint32_t *rank;             /* 2P: front index, 0 = non-dominated */
     double *crowd;              /* 2P: crowding distance (+inf at a front's ends) */
     uint64_t *seeds;            /* 2P */
+    ms_nsga2_gen_stats *hist;   /* max_gen + 1: generations 0 .. generation */
     /* scratch */
     double *s_genes, *s_obj, *s_viol, *s_crowd;
     uint32_t *s_rank, *order, *count, *front;
@@ -127,6 +139,10 @@ static inline const double *ms_nsga2_obj(const ms_nsga2 *a, uint32_t i)
 /* The non-dominated, feasible members of the population (rank 0, violation 0) into idx[P],
  * ordered by objective 0, then 1, ... ascending, ties by slot; returns their count. */
 uint32_t ms_nsga2_front(const ms_nsga2 *a, uint32_t *idx);
+
+/* The statistics of the current population into a->hist[a->generation] (ms_nsga2_start and
+ * ms_nsga2_step call it; a checkpoint reader may). */
+void ms_nsga2_record_stats(ms_nsga2 *a);
 
 /* ---- the pieces, on their own (tests, reports) ---------------------------------------- */
 

@@ -6,10 +6,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ms_ga.h"
 #include "ms_ga_pool.h"
 #include "ms_nsga2.h"
+#include "ms_nsga2_ckpt.h"
 #include "ms_test.h"
 
 /* ---- hand-checked sets ------------------------------------------------------------------ */
@@ -351,6 +353,90 @@ static void test_any_thread_count_bit_identical(void)
     }
 }
 
+/* Stop at generation 7, write a checkpoint, restore it into a fresh run and finish: the end state
+ * equals an uninterrupted run's bit for bit; a damaged checkpoint is refused with its line. */
+static void test_checkpoint_resume_bit_identical(void)
+{
+    ms_ga_problem base;
+    ms_nsga2_problem p;
+    ms_ga_settings s;
+    t_setup(&base, &p, &s);
+    s.max_gen = 15;
+    const double ref[2] = {-50.0, 40.0};
+    p.hv_ref = ref;
+    const size_t sz = ms_nsga2_mem_size(&s, &p);
+    void *m1 = malloc(sz), *m2 = malloc(sz), *m3 = malloc(sz);
+    ms_nsga2 full, part, res;
+    MS_CHECK(ms_nsga2_init(&full, &s, &p, NULL, NULL, m1, sz) == MS_NSGA2_OK && ms_nsga2_start(&full) == MS_NSGA2_OK);
+    while (!ms_nsga2_done(&full))
+        MS_CHECK(ms_nsga2_step(&full) == MS_NSGA2_OK);
+    MS_CHECK(ms_nsga2_init(&part, &s, &p, NULL, NULL, m2, sz) == MS_NSGA2_OK && ms_nsga2_start(&part) == MS_NSGA2_OK);
+    for (int g = 0; g < 7; g++)
+        MS_CHECK(ms_nsga2_step(&part) == MS_NSGA2_OK);
+    char path[] = "/tmp/ms_nsga2_ckpt_XXXXXX";
+    const int fd = mkstemp(path);
+    MS_CHECK(fd >= 0);
+    close(fd);
+    const ms_ckpt_kv extra[2] = {{"hv_ref", "-50,40"}, {"note", "two words"}};
+    MS_CHECK(ms_nsga2_ckpt_write(path, &part, "toy", extra, 2) == 0);
+    ms_nsga2_ckpt_header h;
+    char err[512] = "";
+    MS_CHECK_MSG(ms_nsga2_ckpt_read_header(path, &h, err, sizeof err) == 0, "%s", err);
+    MS_CHECK(!strcmp(h.problem, "toy") && h.generation == 7 && h.n_genes == NG && h.n_obj == 2);
+    MS_CHECK(h.set.pop == s.pop && h.set.max_gen == s.max_gen && h.set.seed == s.seed);
+    MS_CHECK(ms_nsga2_ckpt_extra(&h, "note") && !strcmp(ms_nsga2_ckpt_extra(&h, "note"), "two words"));
+    MS_CHECK(ms_nsga2_init(&res, &h.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK);
+    MS_CHECK_MSG(ms_nsga2_ckpt_read_state(path, &res, err, sizeof err) == 0, "%s", err);
+    while (!ms_nsga2_done(&res))
+        MS_CHECK(ms_nsga2_step(&res) == MS_NSGA2_OK);
+    const uint32_t P = s.pop;
+    MS_CHECK(res.generation == full.generation && res.evaluations == full.evaluations);
+    MS_CHECK(!memcmp(res.genes, full.genes, (size_t)P * NG * sizeof(double)));
+    MS_CHECK(!memcmp(res.obj, full.obj, (size_t)P * 2 * sizeof(double)));
+    MS_CHECK(!memcmp(res.crowd, full.crowd, P * sizeof(double)) && !memcmp(res.rank, full.rank, P * sizeof(uint32_t)));
+    for (uint32_t g = 0; g <= s.max_gen; g++)
+        MS_CHECK_MSG(res.hist[g].front_size == full.hist[g].front_size &&
+                         res.hist[g].hypervolume == full.hist[g].hypervolume &&
+                         res.hist[g].evaluations == full.hist[g].evaluations, "statistics of generation %u differ", g);
+    MS_CHECK_MSG(full.hist[s.max_gen].hypervolume > 0.0 && full.hist[s.max_gen].front_size >= 1,
+                 "final front %u points, hypervolume %g", full.hist[s.max_gen].front_size,
+                 full.hist[s.max_gen].hypervolume);
+    /* damage: a gene off its grid, a population out of order, a cut file */
+    FILE *f = fopen(path, "r");
+    static char text[65536];
+    const size_t len = f ? fread(text, 1, sizeof text - 1, f) : 0;
+    if (f)
+        fclose(f);
+    text[len] = '\0';
+    char *ind0 = strstr(text, "\nind 0 ");
+    MS_CHECK(ind0 != NULL);
+    struct { const char *what; int cut; } cases[2] = {{"cut", 1}, {"off-grid", 0}};
+    for (int c = 0; c < 2 && ind0; c++) {
+        f = fopen(path, "w");
+        if (cases[c].cut) {
+            fwrite(text, 1, (size_t)(ind0 - text) + 1u, f);
+        } else {
+            /* the last gene of slot 0 (R4, bounds 18..28, grid 0.1) becomes 19.25 */
+            char *eol = strchr(ind0 + 1, '\n'), *last = eol;
+            while (last > ind0 && last[-1] != ' ')
+                last--;
+            fwrite(text, 1, (size_t)(last - text), f);
+            fputs("0x1.34p+4", f);
+            fputs(eol, f);
+        }
+        fclose(f);
+        ms_nsga2 bad;
+        err[0] = '\0';
+        const int r = ms_nsga2_init(&bad, &h.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK
+                          ? ms_nsga2_ckpt_read_state(path, &bad, err, sizeof err) : 0;
+        MS_CHECK_MSG(r == -1 && err[0], "%s checkpoint accepted", cases[c].what);
+    }
+    remove(path);
+    free(m1);
+    free(m2);
+    free(m3);
+}
+
 static void test_settings_checked(void)
 {
     ms_ga_problem base;
@@ -382,6 +468,7 @@ int main(void)
     ms_test_run("nsga2_zdt1_front", test_zdt1_front);
     ms_test_run("nsga2_zdt2_front", test_zdt2_front);
     ms_test_run("nsga2_any_thread_count_bit_identical", test_any_thread_count_bit_identical);
+    ms_test_run("nsga2_checkpoint_resume_bit_identical", test_checkpoint_resume_bit_identical);
     ms_test_run("nsga2_settings_checked", test_settings_checked);
     return ms_test_finish();
 }
