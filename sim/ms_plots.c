@@ -243,9 +243,49 @@ static int finish(ms_svg *s, cols *c, const char *path, char *err, size_t errlen
     return 0;
 }
 
+/* The document into the file at path, or into the stream f when path is NULL. */
+static bool open_doc(ms_svg *s, const char *path, FILE *f, const char *id_prefix, int width, int height,
+                     const char *title)
+{
+    return path ? ms_svg_open(s, path, width, height, title)
+                : ms_svg_open_stream(s, f, id_prefix, width, height, title);
+}
+
+static int plot_dlc(const char *path, FILE *stream, const char *idp, const ms_trace *tr, const ms_dlc_result *res,
+                    const ms_vehicle_params *vp, const char *title, char *err, size_t errlen);
+static int plot_turn(const char *path, FILE *stream, const char *idp, const ms_trace *tr, const ms_turn_result *res,
+                     const ms_vehicle_params *vp, double window_start_s, const char *title, char *err, size_t errlen);
+
 int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *res, const ms_vehicle_params *vp,
                     const char *title, char *err, size_t errlen)
 {
+    return plot_dlc(path, NULL, NULL, tr, res, vp, title, err, errlen);
+}
+
+int ms_plot_dlc_svg_stream(FILE *f, const char *id_prefix, const ms_trace *tr, const ms_dlc_result *res, const ms_vehicle_params *vp,
+                           const char *title, char *err, size_t errlen)
+{
+    return plot_dlc(NULL, f, id_prefix, tr, res, vp, title, err, errlen);
+}
+
+int ms_plot_turn_svg(const char *path, const ms_trace *tr, const ms_turn_result *res,
+                     const ms_vehicle_params *vp, double window_start_s, const char *title, char *err,
+                     size_t errlen)
+{
+    return plot_turn(path, NULL, NULL, tr, res, vp, window_start_s, title, err, errlen);
+}
+
+int ms_plot_turn_svg_stream(FILE *f, const char *id_prefix, const ms_trace *tr, const ms_turn_result *res, const ms_vehicle_params *vp,
+                            double window_start_s, const char *title, char *err, size_t errlen)
+{
+    return plot_turn(NULL, f, id_prefix, tr, res, vp, window_start_s, title, err, errlen);
+}
+
+static int plot_dlc(const char *path, FILE *stream, const char *idp, const ms_trace *tr, const ms_dlc_result *res,
+                    const ms_vehicle_params *vp, const char *title, char *err, size_t errlen)
+{
+    if (!path)
+        path = "(stream)";
     (void)vp;
     if (!tr || tr->n == 0) {
         snprintf(err, errlen, "%s: no trace samples to plot", path);
@@ -255,7 +295,7 @@ int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *r
     const double top_h = 360.0;
     const int height = (int)(50 + top_h + 90 + CLEARANCE_PANEL_HEIGHT + TIME_PANELS_HEIGHT);
     ms_svg s;
-    if (!ms_svg_open(&s, path, 1200, height, title)) {
+    if (!open_doc(&s, stream ? NULL : path, stream, idp, 1200, height, title)) {
         snprintf(err, errlen, "%s: cannot create its temp file", path);
         return -1;
     }
@@ -370,10 +410,11 @@ static void equal_axes(double pw, double ph, double *x0, double *x1, double *y0,
     }
 }
 
-int ms_plot_turn_svg(const char *path, const ms_trace *tr, const ms_turn_result *res,
-                     const ms_vehicle_params *vp, double window_start_s, const char *title, char *err,
-                     size_t errlen)
+static int plot_turn(const char *path, FILE *stream, const char *idp, const ms_trace *tr, const ms_turn_result *res,
+                     const ms_vehicle_params *vp, double window_start_s, const char *title, char *err, size_t errlen)
 {
+    if (!path)
+        path = "(stream)";
     if (!tr || tr->n == 0) {
         snprintf(err, errlen, "%s: no trace samples to plot", path);
         return -1;
@@ -381,7 +422,7 @@ int ms_plot_turn_svg(const char *path, const ms_trace *tr, const ms_turn_result 
     const double top = 660.0;
     const int height = (int)(50 + top + 90 + TIME_PANELS_HEIGHT);
     ms_svg s;
-    if (!ms_svg_open(&s, path, 1200, height, title)) {
+    if (!open_doc(&s, stream ? NULL : path, stream, idp, 1200, height, title)) {
         snprintf(err, errlen, "%s: cannot create its temp file", path);
         return -1;
     }

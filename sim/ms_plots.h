@@ -18,6 +18,7 @@
 #define MS_PLOTS_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "ms_dlc.h"
 #include "ms_trace.h"
@@ -32,5 +33,12 @@ int ms_plot_dlc_svg(const char *path, const ms_trace *tr, const ms_dlc_result *r
 int ms_plot_turn_svg(const char *path, const ms_trace *tr, const ms_turn_result *res,
                      const ms_vehicle_params *vp, double window_start_s, const char *title, char *err,
                      size_t errlen);
+
+/* The same plots as an <svg> element written into the open stream f (an HTML page), element ids
+ * prefixed by id_prefix (ms_svg_open_stream); 0, or -1 with err. */
+int ms_plot_dlc_svg_stream(FILE *f, const char *id_prefix, const ms_trace *tr, const ms_dlc_result *res, const ms_vehicle_params *vp,
+                           const char *title, char *err, size_t errlen);
+int ms_plot_turn_svg_stream(FILE *f, const char *id_prefix, const ms_trace *tr, const ms_turn_result *res, const ms_vehicle_params *vp,
+                            double window_start_s, const char *title, char *err, size_t errlen);
 
 #endif

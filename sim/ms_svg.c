@@ -43,6 +43,8 @@ static void copy_str(char *dst, size_t n, const char *src)
     dst[i] = '\0';
 }
 
+static bool svg_head(ms_svg *s, int width_px, int height_px, const char *title);
+
 bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const char *title)
 {
     memset(s, 0, sizeof *s);
@@ -55,7 +57,34 @@ bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const
         return false;
     }
     s->f = s->file.f;
+    s->coord_dec = 2;
     out(s, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    return svg_head(s, width_px, height_px, title);
+}
+
+bool ms_svg_open_stream(ms_svg *s, FILE *f, const char *id_prefix, int width_px, int height_px, const char *title)
+{
+    memset(s, 0, sizeof *s);
+    if (!f || width_px <= 0 || height_px <= 0 || (id_prefix && strlen(id_prefix) >= sizeof s->id_prefix)) {
+        s->failed = true;
+        return false;
+    }
+    /* element ids must be unique in the page: letters, digits, '-' and '_' only */
+    for (const char *c = id_prefix ? id_prefix : ""; *c; c++)
+        if (!((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '-' ||
+              *c == '_')) {
+            s->failed = true;
+            return false;
+        }
+    copy_str(s->id_prefix, sizeof s->id_prefix, id_prefix);
+    s->coord_dec = 1; /* a page holds many plots: 0.1 px is finer than any screen */
+    s->f = f;
+    s->stream = true;
+    return svg_head(s, width_px, height_px, title);
+}
+
+static bool svg_head(ms_svg *s, int width_px, int height_px, const char *title)
+{
     out(s, "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%d\" height=\"%d\" "
            "viewBox=\"0 0 %d %d\" font-family=\"DejaVu Sans, Arial, sans-serif\" font-size=\"12\">\n",
         width_px, height_px, width_px, height_px);
@@ -78,6 +107,8 @@ bool ms_svg_close(ms_svg *s)
     end_panel(s);
     out(s, "</svg>\n");
     s->f = NULL;
+    if (s->stream)
+        return !s->failed;
     if (s->failed) {
         ms_atomic_abort(&s->file);
         return false;
@@ -93,7 +124,8 @@ void ms_svg_abort(ms_svg *s)
 {
     if (s->f) {
         s->f = NULL;
-        ms_atomic_abort(&s->file);
+        if (!s->stream)
+            ms_atomic_abort(&s->file);
     }
     s->failed = true;
 }
@@ -208,8 +240,8 @@ void ms_svg_panel(ms_svg *s, double px, double py, double pw, double ph, double 
     s->x0 = x0; s->x1 = x1; s->y0 = y0; s->y1 = y1;
     s->n_leg = 0;
     int id = ++s->n_panels;
-    out(s, "<g id=\"panel%d\">\n", id);
-    out(s, "<clipPath id=\"clip%d\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>\n", id,
+    out(s, "<g id=\"%spanel%d\">\n", s->id_prefix, id);
+    out(s, "<clipPath id=\"%sclip%d\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>\n", s->id_prefix, id,
         px, py, pw, ph);
     out(s, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"#fcfcfc\" stroke=\"none\"/>\n", px, py,
         pw, ph);
@@ -258,7 +290,7 @@ void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t 
 {
     bool open = false;
     double lx = 0.0, ly = 0.0;
-    out(s, "<g clip-path=\"url(#clip%d)\">\n", s->n_panels);
+    out(s, "<g clip-path=\"url(#%sclip%d)\">\n", s->id_prefix, s->n_panels);
     for (size_t i = 0; i < n; i++) {
         double a = x[i * xs], b = y[i * ys];
         if (!isfinite(a) || !isfinite(b)) {
@@ -276,7 +308,7 @@ void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t 
         if (!open) {
             out(s, "<polyline");
             stroke_attrs(s, color, width_px, dash);
-            out(s, " points=\"%.2f,%.2f", X, Y);
+            out(s, " points=\"%.*f,%.*f", s->coord_dec, X, s->coord_dec, Y);
             open = true;
             lx = X;
             ly = Y;
@@ -285,7 +317,7 @@ void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t 
         /* thin the points: sub-0.3-px steps are invisible, except the last point */
         if (fabs(X - lx) < 0.3 && fabs(Y - ly) < 0.3 && i + 1 < n)
             continue;
-        out(s, " %.2f,%.2f", X, Y);
+        out(s, " %.*f,%.*f", s->coord_dec, X, s->coord_dec, Y);
         lx = X;
         ly = Y;
     }
@@ -299,8 +331,8 @@ void ms_svg_band(ms_svg *s, double x0, double x1, double ylo, double yhi, const 
                  const char *label)
 {
     double X0 = ms_svg_px(s, x0), X1 = ms_svg_px(s, x1), Y0 = ms_svg_py(s, yhi), Y1 = ms_svg_py(s, ylo);
-    out(s, "<rect clip-path=\"url(#clip%d)\" x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"",
-        s->n_panels, fmin(X0, X1), fmin(Y0, Y1), fabs(X1 - X0), fabs(Y1 - Y0));
+    out(s, "<rect clip-path=\"url(#%sclip%d)\" x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"",
+        s->id_prefix, s->n_panels, fmin(X0, X1), fmin(Y0, Y1), fabs(X1 - X0), fabs(Y1 - Y0));
     out_escaped(s, fill);
     out(s, "\" fill-opacity=\"%.3f\" stroke=\"none\"/>\n", opacity);
     add_legend(s, label, fill, NULL, MS_SVG_LEG_BAND);
@@ -323,7 +355,7 @@ static void marker_at(ms_svg *s, double X, double Y, const char *color, char sha
 void ms_svg_markers(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n, const char *color,
                     char shape, double size_px, const char *label)
 {
-    out(s, "<g clip-path=\"url(#clip%d)\">\n", s->n_panels);
+    out(s, "<g clip-path=\"url(#%sclip%d)\">\n", s->id_prefix, s->n_panels);
     for (size_t i = 0; i < n; i++) {
         double a = x[i * xs], b = y[i * ys];
         if (isfinite(a) && isfinite(b))
@@ -339,7 +371,7 @@ void ms_svg_circle(ms_svg *s, double cx, double cy, double r, const char *color,
     if (!isfinite(cx) || !isfinite(cy) || !isfinite(r) || r <= 0.0)
         return;
     double rx = r / (s->x1 - s->x0) * s->pw, ry = r / (s->y1 - s->y0) * s->ph;
-    out(s, "<ellipse clip-path=\"url(#clip%d)\" cx=\"%.2f\" cy=\"%.2f\" rx=\"%.2f\" ry=\"%.2f\"", s->n_panels,
+    out(s, "<ellipse clip-path=\"url(#%sclip%d)\" cx=\"%.2f\" cy=\"%.2f\" rx=\"%.2f\" ry=\"%.2f\"", s->id_prefix, s->n_panels,
         ms_svg_px(s, cx), ms_svg_py(s, cy), rx, ry);
     stroke_attrs(s, color, 1.5, dash);
     out(s, "/>\n");

@@ -35,8 +35,11 @@ typedef struct {
 } ms_svg_leg;
 
 typedef struct {
-    FILE *f;                /* == file.f while open */
+    FILE *f;                /* == file.f while open (or the caller's stream) */
     ms_atomic_file file;
+    bool stream;            /* writing into a caller's stream (ms_svg_open_stream) */
+    char id_prefix[24];     /* before every element id (several plots in one page) */
+    int coord_dec;          /* decimals of a line's pixel coordinates: 2 in a file, 1 in a stream */
     bool failed;
     int n_panels;
     /* current panel: pixel rectangle and data rectangle */
@@ -48,6 +51,12 @@ typedef struct {
 
 /* Create the temp file for path and write the document header (width x height px, a title); false on failure. */
 bool ms_svg_open(ms_svg *s, const char *path, int width_px, int height_px, const char *title);
+
+/* The same document written into the caller's open stream (an <svg> element inside an HTML page:
+ * no XML declaration), every element id prefixed by id_prefix (letters, digits, '-', '_'; at most 23;
+ * NULL = none) so that several plots in one page keep distinct ids; ms_svg_close ends the element
+ * and leaves the stream open. */
+bool ms_svg_open_stream(ms_svg *s, FILE *f, const char *id_prefix, int width_px, int height_px, const char *title);
 
 /* Finish the document and rename it onto its path; false if any write failed (temp file removed). */
 bool ms_svg_close(ms_svg *s);

@@ -5,3 +5,5 @@
 SIM_SRCS += sim/ms_atomic_file.c sim/ms_report.c sim/ms_textfile.c
 #   sim/ms_cli.c          the command line: option tables, numbers, one message format
 SIM_SRCS += sim/ms_cli.c
+#   sim/ms_front_html.c   the front's report page (inline SVG, sortable table, its own check) and plot
+SIM_SRCS += sim/ms_front_html.c

@@ -3,7 +3,9 @@
  *   steeropt turn  [--run 1..6 | GA flags] [--bias B1] [--fitness biased|penalty]
  *   steeropt dlc   [--angles L1,..,R4 | --config original|FILE] [GA flags]
  *   steeropt calibrate [GA flags] [--polish N]
- *   steeropt sweep --b1 LIST [GA flags]
+ *   steeropt sweep --b1 LIST [GA flags] [--shard I/N]
+ *   steeropt front [NSGA-II flags] [--dlc-budget N] [--html FILE] [--shard I/N]
+ *   steeropt merge DIR1 .. DIRn --out DIR     (the shards of one front or sweep study)
  *   steeropt sphere [GA flags] [--eval-delay-us N]   (synthetic problem: tests, engine bench)
  *
  * Every run: progress per generation on stderr; key=value lines and a human
@@ -24,6 +26,8 @@ static void usage(FILE *f)
                "  dlc        tune the lane-change steering function for given maximum angles\n"
                "  calibrate  fit the reference vehicle's unknowns to METHOD.md 1.1\n"
                "  sweep      one turning optimisation per bias b1: trade-off + lane-change test\n"
+               "  front      the whole radius/slip trade-off front (NSGA-II), every point in the lane change\n"
+               "  merge      join the shards of a front or sweep study (--shard I/N) into the one-run result\n"
                "  sphere     synthetic problem (tests, engine benchmark)\n"
                "run 'steeropt COMMAND --help' for the options of a command\n");
 }
@@ -32,7 +36,7 @@ int main(int argc, char **argv)
 {
     static const ms_cli_command cmds[] = {
         { "turn", cmd_turn }, { "dlc", cmd_dlc }, { "calibrate", cmd_calibrate },
-        { "sweep", cmd_sweep }, { "sphere", cmd_sphere },
+        { "sweep", cmd_sweep }, { "sphere", cmd_sphere }, { "front", cmd_front }, { "merge", cmd_merge },
     };
     return ms_cli_dispatch("steeropt", argc, argv, cmds, ARRAY_LEN(cmds), usage);
 }

@@ -53,6 +53,11 @@ void common_defaults(common_opts *c);
 int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts, size_t n_opts,
                   common_opts *c, ms_ckpt_header *h);
 
+/* parse_cmdline for a command with a checkpoint of its own: with --resume only the
+ * problem-defining options are refused; the caller reads the checkpoint. */
+int parse_cmdline_own_resume(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts,
+                             size_t n_opts, common_opts *c);
+
 /* The vehicle of the run: --vehicle FILE (or the checkpoint's) or the built-in
  * one, into c->vehicle; 0 or USAGE_ERR after a message. */
 int setup_vehicle(common_opts *c);
@@ -68,6 +73,10 @@ int make_out_dir(const char *dir);
 
 /* "dir/name" into buf. */
 void path_in(char *buf, size_t len, const char *dir, const char *name);
+
+/* Keep the header and the rows of generations <= gen of the CSV at path (a resume drops what
+ * its checkpoint does not cover); temp + rename.  0, or -1 with errno. */
+int csv_truncate(const char *path, uint32_t gen);
 
 /* Monotonic seconds (progress rates and wall times). */
 double now_s(void);
@@ -117,6 +126,23 @@ typedef struct {
 /* One GA run to its end without files (the sweep); 0, or -1 (failure or Ctrl-C). */
 int run_quiet(const ms_ga_settings *set, const ms_ga_problem *prob, ms_ga_pool *pool, quiet_run *out);
 
+/* ---- shards of a study (--shard I/N) and their merge ---------------------------- */
+
+/* The files a front study writes in its directory (steeropt_front.c). */
+#define FRONT_CKPT_FILE "checkpoint.txt"
+#define FRONT_CSV_FILE "generations.csv"
+#define FRONT_CHECKS_FILE "front_checks.txt"
+#define FRONT_SHARD_FILE "shard.txt"
+/* The sweep's record of its runs, what a sweep shard leaves (steeropt_sweep.c). */
+#define SWEEP_RUNS_FILE "sweep_runs.txt"
+
+/* Join the shards in dirs[n] of one front study (front_merge) or one sweep (sweep_merge) into
+ * out_dir: the files and the report of the unsharded run (html_path: the front's report page,
+ * NULL = none).  The exit status. */
+int front_merge(const char *const *dirs, uint32_t n, const char *out_dir, const char *html_path, unsigned threads,
+                int quiet);
+int sweep_merge(const char *const *dirs, uint32_t n, const char *out_dir, unsigned threads, int quiet);
+
 /* ---- the subcommands (argv[0] is the command) -------------------------------- */
 
 int cmd_turn(int argc, char **argv);
@@ -124,5 +150,7 @@ int cmd_dlc(int argc, char **argv);
 int cmd_calibrate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_sphere(int argc, char **argv);
+int cmd_front(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 
 #endif

@@ -222,8 +222,9 @@ static void print_help(FILE *f, const void *ctx)
     fputs(common_help, f);
 }
 
-int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts, size_t n_opts,
-                  common_opts *c, ms_ckpt_header *h)
+/* parse_cmdline and parse_cmdline_own_resume: own_resume leaves the checkpoint to the caller. */
+static int parse_any(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts, size_t n_opts,
+                     common_opts *c, ms_ckpt_header *h, int own_resume)
 {
     if (n_opts > SO_MAX_CMD_OPTS)
         return 1;
@@ -242,7 +243,7 @@ int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, cons
             c->ga_flags_given = 1;
     if (!c->resume_dir)
         return 0;
-    if (!h) {
+    if (!h && !own_resume) {
         fprintf(stderr, "steeropt %s: --resume is not supported (each run is short; rerun)\n", cmd);
         return USAGE_ERR;
     }
@@ -251,7 +252,27 @@ int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, cons
             fprintf(stderr, "steeropt: %s cannot be combined with --resume\n", opts[k].name);
             return USAGE_ERR;
         }
+    if (own_resume) {
+        if (c->ga_flags_given) {
+            fprintf(stderr, "steeropt: --resume takes the settings from the checkpoint; only --threads, --quiet "
+                            "and the output options may be given with it\n");
+            return USAGE_ERR;
+        }
+        return 0;
+    }
     return resume_header(c, cmd, h);
+}
+
+int parse_cmdline(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts, size_t n_opts,
+                  common_opts *c, ms_ckpt_header *h)
+{
+    return parse_any(argc, argv, cmd, help, opts, n_opts, c, h, 0);
+}
+
+int parse_cmdline_own_resume(int argc, char **argv, const char *cmd, const char *help, const ms_opt *opts,
+                             size_t n_opts, common_opts *c)
+{
+    return parse_any(argc, argv, cmd, help, opts, n_opts, c, NULL, 1);
 }
 
 int setup_vehicle(common_opts *c)

@@ -78,7 +78,7 @@ static void csv_generation(FILE *f, const ms_ga *ga)
 
 /* Keep the header and the rows of generations <= gen (a resume drops what the
  * checkpoint does not cover); temp + rename (ms_atomic_file). */
-static int csv_truncate(const char *path, uint32_t gen)
+int csv_truncate(const char *path, uint32_t gen)
 {
     FILE *in = fopen(path, "r");
     if (!in)

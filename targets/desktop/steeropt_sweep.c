@@ -1,17 +1,25 @@
 /* steeropt_sweep.c - `steeropt sweep` (METHOD.md 6: many optimisations with
  * different biases): one turning optimisation per radius bias b1, every
  * optimised configuration tested in the double lane change, the trade-off. */
+/* realpath() is XSI */
+#define _XOPEN_SOURCE 700
+
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "ms_atomic_file.h"
 #include "ms_cfgfile.h"
 #include "ms_dlc.h"
 #include "ms_prob_dlc.h"
 #include "ms_prob_turn.h"
+#include "ms_shard.h"
 #include "ms_svg.h"
+#include "ms_textfile.h"
 #include "ms_turn.h"
 #include "steeropt.h"
 
@@ -49,7 +57,9 @@ static const char sweep_help[] =
     "docs/maneuvers.md, with N > 0 by a lane-change GA of N generations per configuration\n"
     "(b1 free as in dlc; --dlc-b1 S fixes it; --lane-basis width|track as in dlc).\n"
     "Every run goes to the generation limit or the stall (the J targets are off unless\n"
-    "given). --resume is not supported here.\n";
+    "given). --resume is not supported here.\n"
+    "  --shard I/N          run only the biases k (0-based, in --b1's order) with k mod N = I-1\n"
+    "                       (1 <= I <= N); steeropt merge joins the N shards into this run's result\n";
 
 /* The sweep's settings and, per bias, what it found. */
 typedef struct {
@@ -63,6 +73,9 @@ typedef struct {
     ms_turn_opts to;
     double rad[SWEEP_MAX], slip[SWEEP_MAX], cost[SWEEP_MAX], J[SWEEP_MAX], genes[SWEEP_MAX][8];
     int passed[SWEEP_MAX];
+    int done[SWEEP_MAX];
+    ms_shard shard;
+    const char *dir;
 } sweep;
 
 /* The turning optimisation of bias b (several seeds, the best kept), its
@@ -135,6 +148,7 @@ static int sweep_bias(sweep *s, int b)
         s->cost[b] = -run.best.fitness;
         s->passed[b] = run.best.fitness >= 0.0;
     }
+    s->done[b] = 1;
     if (!s->c.quiet)
         fprintf(stderr, "b1=%.2f: radius %.1f mm, max slip %.3f deg, J %.4f (best run: %u generations, %s; "
                         "%" PRIu64 " evaluations), lane change cost %.1f mm\n",
@@ -189,55 +203,55 @@ static int sweep_svg(const sweep *s, const char *path, double ox, double oy)
     return ms_svg_close(&sv) ? 0 : 1;
 }
 
-static sweep g_sweep;   /* large (per-bias arrays, the options): one per process */
-
-int cmd_sweep(int argc, char **argv)
+/* The settings that make the sweep, as sweep_runs.txt's header lines (every shard's must match). */
+static void runs_header(const sweep *s, FILE *f)
 {
-    sweep *s = &g_sweep;
-    memset(s, 0, sizeof *s);
-    common_defaults(&s->c);
-    /* every bias runs to the generation limit or the stall: a J >= 0 stop would end the
-     * low-b1 runs early and make the points of the trade-off incomparable */
-    s->c.set.use_avg_target = false;
-    s->c.set.use_best_target = false;
-    s->n_seeds = 1;
-    s->dlc_b1 = MS_LANE_B1_FIXED_S;
-    const ms_opt opts[] = {
-        {.name = "--b1", .kind = MS_OPT_CUSTOM, .dst = &s->bl, .parse = opt_bias_list},
-        {.name = "--seeds", .kind = MS_OPT_U64, .dst = &s->n_seeds, .ulo = 1, .uhi = 100},
-        {.name = "--lane-basis", .kind = MS_OPT_CHOICE, .dst = &s->dlc_track, .allowed = "width, track"},
-        {.name = "--dlc-b1", .kind = MS_OPT_DOUBLE, .dst = &s->dlc_b1, .lo = 0.5, .hi = 10.0,
-         .given = &s->dlc_b1_given},
-        {.name = "--dlc-gens", .kind = MS_OPT_U64, .dst = &s->dlc_gens, .ulo = 0, .uhi = 1000},
-    };
-    const int r = parse_cmdline(argc, argv, "sweep", sweep_help, opts, ARRAY_LEN(opts), &s->c, NULL);
-    if (r)
-        return r == PARSED_HELP ? 0 : r;
-    if (s->bl.n == 0)
-        for (s->bl.n = 0; s->bl.n < 6; s->bl.n++)
-            s->bl.b1[s->bl.n] = 0.3 + 0.1 * s->bl.n;
-    if (setup_vehicle(&s->c))
-        return USAGE_ERR;
-    const char *dir = s->c.out_dir ? s->c.out_dir : "build/steeropt-sweep";
-    if (make_out_dir(dir))
-        return 1;
-    s->threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
-    if (ms_ga_pool_start(&s->pool, s->threads))
-        return 1;
-    stop_on_signals();
-    ms_turn_opts_default(&s->to);
+    const ms_ga_settings *g = &s->c.set;
+    char abs[4096];
+    const char *veh = s->c.vehicle_path ? (realpath(s->c.vehicle_path, abs) ? abs : s->c.vehicle_path) : "builtin";
+    fprintf(f, "multisteer-sweep-runs 1\nvehicle %s\n", veh);
+    fprintf(f, "ga %u %s %s %s %s %u %u %u %u %u %d %a %d %a %a %a %" PRIu64 "\n", g->pop,
+            ms_ga_selection_name(g->selection), ms_ga_pairing_name(g->pairing), ms_ga_mating_name(g->mating),
+            ms_ga_mutation_name(g->mutation), g->mutation_rate, g->n_elite, g->tournament_size, g->max_gen,
+            g->stall_gen, g->use_avg_target ? 1 : 0, g->avg_target, g->use_best_target ? 1 : 0, g->best_target,
+            g->sbx_eta, g->pm_eta, g->seed);
+    fprintf(f, "seeds %" PRIu64 "\nlane_basis %s\ndlc_gens %" PRIu64 "\ndlc_b1 %d %a\nbiases %d", s->n_seeds,
+            s->dlc_track ? "track" : "width", s->dlc_gens, s->dlc_b1_given, s->dlc_b1, s->bl.n);
+    for (int b = 0; b < s->bl.n; b++)
+        fprintf(f, " %a", s->bl.b1[b]);
+    fputc('\n', f);
+}
+
+/* sweep_runs.txt (temp + rename): the header, the shard, every bias run so far. */
+static int runs_write(const sweep *s, const char *dir, const ms_shard *sh)
+{
+    char path[1100];
+    path_in(path, sizeof path, dir, SWEEP_RUNS_FILE);
+    ms_atomic_file af;
+    if (ms_atomic_open(&af, path))
+        return -1;
+    runs_header(s, af.f);
+    fprintf(af.f, "shard %u/%u\n", sh->index, sh->count);
+    for (int b = 0; b < s->bl.n; b++) {
+        if (!s->done[b])
+            continue;
+        fprintf(af.f, "run %d %a %a %a %a %d", b + 1, s->rad[b], s->slip[b], s->J[b], s->cost[b], s->passed[b]);
+        for (int k = 0; k < 8; k++)
+            fprintf(af.f, " %a", s->genes[b][k]);
+        fputc('\n', af.f);
+    }
+    fprintf(af.f, "end\n");
+    return ms_atomic_commit(&af);
+}
+
+/* The report of a complete sweep into dir: key=value lines, sweep.csv, tradeoff.svg, the table. */
+static int sweep_report(sweep *s, const char *dir, double wall_s)
+{
     int rc = 0;
-    const double t0 = now_s();
-    for (int b = 0; b < s->bl.n && rc == 0; b++)
-        rc = sweep_bias(s, b);
-    ms_ga_pool_stop(&s->pool);
-    if (rc)
-        return stop_requested() ? 130 : rc;
     const ms_ga_settings *set = &s->c.set;
     printf("problem=sweep\nsettings=pop %u, %s, %s, %s, %s, seed %" PRIu64 "\nthreads=%u\nwall_s=%.3f\n",
            set->pop, ms_ga_selection_name(set->selection), ms_ga_pairing_name(set->pairing),
-           ms_ga_mating_name(set->mating), ms_ga_mutation_name(set->mutation), set->seed, s->threads,
-           now_s() - t0);
+           ms_ga_mating_name(set->mating), ms_ga_mutation_name(set->mutation), set->seed, s->threads, wall_s);
     printf("seeds_per_bias=%" PRIu64 "\nlane_basis=%s\n", s->n_seeds, s->dlc_track ? "track" : "width");
     printf("dlc_test=%s\n", s->dlc_gens ? "lane-change GA per configuration" : "hand-picked lane-change function");
     for (int b = 0; b < s->bl.n; b++) {
@@ -265,4 +279,242 @@ int cmd_sweep(int argc, char **argv)
         printf("%6.2f %12.1f %12.3f %10.4f %14.1f%s\n", s->bl.b1[b], s->rad[b], s->slip[b], s->J[b], s->cost[b],
                s->passed[b] ? "  pass" : "");
     return rc;
+}
+
+static sweep g_sweep;   /* large (per-bias arrays, the options): one per process */
+
+static int opt_shard(const char *prog, const char *opt, const char *val, void *dst)
+{
+    if (ms_shard_parse(val, dst))
+        return ms_cli_bad_value(prog, opt, val, "I/N with 1 <= I <= N <= 4096");
+    return 0;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    sweep *s = &g_sweep;
+    memset(s, 0, sizeof *s);
+    common_defaults(&s->c);
+    /* every bias runs to the generation limit or the stall: a J >= 0 stop would end the
+     * low-b1 runs early and make the points of the trade-off incomparable */
+    s->c.set.use_avg_target = false;
+    s->c.set.use_best_target = false;
+    s->n_seeds = 1;
+    s->dlc_b1 = MS_LANE_B1_FIXED_S;
+    s->shard = (ms_shard){ 1, 1 };
+    const ms_opt opts[] = {
+        {.name = "--b1", .kind = MS_OPT_CUSTOM, .dst = &s->bl, .parse = opt_bias_list},
+        {.name = "--seeds", .kind = MS_OPT_U64, .dst = &s->n_seeds, .ulo = 1, .uhi = 100},
+        {.name = "--lane-basis", .kind = MS_OPT_CHOICE, .dst = &s->dlc_track, .allowed = "width, track"},
+        {.name = "--dlc-b1", .kind = MS_OPT_DOUBLE, .dst = &s->dlc_b1, .lo = 0.5, .hi = 10.0,
+         .given = &s->dlc_b1_given},
+        {.name = "--dlc-gens", .kind = MS_OPT_U64, .dst = &s->dlc_gens, .ulo = 0, .uhi = 1000},
+        {.name = "--shard", .kind = MS_OPT_CUSTOM, .dst = &s->shard, .parse = opt_shard},
+    };
+    const int r = parse_cmdline(argc, argv, "sweep", sweep_help, opts, ARRAY_LEN(opts), &s->c, NULL);
+    if (r)
+        return r == PARSED_HELP ? 0 : r;
+    if (s->bl.n == 0)
+        for (s->bl.n = 0; s->bl.n < 6; s->bl.n++)
+            s->bl.b1[s->bl.n] = 0.3 + 0.1 * s->bl.n;
+    if (setup_vehicle(&s->c))
+        return USAGE_ERR;
+    const char *dir = s->c.out_dir ? s->c.out_dir : "build/steeropt-sweep";
+    if (make_out_dir(dir))
+        return 1;
+    s->threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
+    if (ms_ga_pool_start(&s->pool, s->threads))
+        return 1;
+    stop_on_signals();
+    ms_turn_opts_default(&s->to);
+    int rc = 0;
+    const double t0 = now_s();
+    for (int b = 0; b < s->bl.n && rc == 0; b++) {
+        if (!ms_shard_owns(&s->shard, (uint32_t)b))
+            continue;
+        rc = sweep_bias(s, b);
+        if (rc == 0 && runs_write(s, dir, &s->shard)) {
+            fprintf(stderr, "steeropt sweep: %s/%s: %s\n", dir, SWEEP_RUNS_FILE, strerror(errno));
+            rc = 1;
+        }
+    }
+    ms_ga_pool_stop(&s->pool);
+    if (rc)
+        return stop_requested() ? 130 : rc;
+    if (s->shard.count > 1) {
+        int mine = 0;
+        for (int b = 0; b < s->bl.n; b++)
+            mine += s->done[b];
+        printf("problem=sweep\nshard=%u/%u\nbiases=%d\nshard_biases=%d\nthreads=%u\nwall_s=%.3f\n"
+               "merge=steeropt merge DIR1 .. DIR%u --out DIR\n", s->shard.index, s->shard.count, s->bl.n, mine,
+               s->threads, now_s() - t0, s->shard.count);
+        return 0;
+    }
+    return sweep_report(s, dir, now_s() - t0);
+}
+
+/* ---- merge ------------------------------------------------------------------------------ */
+
+/* Read dir's sweep_runs.txt: its header lines into hdr (compared between shards), the shard, the runs. */
+static int runs_read(sweep *s, const char *dir, char *hdr, size_t hdr_cap, ms_shard *sh, char *err, size_t en)
+{
+    char path[1100];
+    path_in(path, sizeof path, dir, SWEEP_RUNS_FILE);
+    char *text = ms_read_text_file(path, err, en);
+    if (!text)
+        return -1;
+    const char *pos = text;
+    char line[2048];
+    int lineno = 0, rc = -1, r, have_shard = 0, have_end = 0;
+    hdr[0] = '\0';
+    while ((r = ms_text_next_line(&pos, line, sizeof line)) != 0) {
+        lineno++;
+        int bad = r < 0 || have_end;
+        if (bad) {
+        } else if (lineno == 1) {
+            bad = strcmp(line, "multisteer-sweep-runs 1");
+        } else if (!have_shard && strncmp(line, "shard ", 6)) {
+            const size_t l = strlen(hdr);
+            bad = l + strlen(line) + 2 > hdr_cap;
+            if (!bad)
+                snprintf(hdr + l, hdr_cap - l, "%s\n", line);
+        } else if (!have_shard) {
+            bad = ms_shard_parse(line + 6, sh);
+            have_shard = 1;
+        } else if (!strcmp(line, "end")) {
+            have_end = 1;
+        } else {
+            int b = 0, passed = 0, used = 0;
+            double v[4], g[8];
+            bad = sscanf(line, "run %d %la %la %la %la %d %la %la %la %la %la %la %la %la%n", &b, &v[0], &v[1], &v[2],
+                         &v[3], &passed, &g[0], &g[1], &g[2], &g[3], &g[4], &g[5], &g[6], &g[7], &used) != 14 ||
+                  line[used] != '\0' || b < 1 || b > s->bl.n || passed < 0 || passed > 1 ||
+                  !ms_shard_owns(sh, (uint32_t)(b - 1)) || s->done[b - 1];
+            if (!bad) {
+                s->rad[b - 1] = v[0];
+                s->slip[b - 1] = v[1];
+                s->J[b - 1] = v[2];
+                s->cost[b - 1] = v[3];
+                s->passed[b - 1] = passed;
+                memcpy(s->genes[b - 1], g, sizeof g);
+                s->done[b - 1] = 1;
+            }
+        }
+        if (bad) {
+            ms_text_errf(err, en, "%s:%d: bad record (not this sweep's, repeated or not the shard's)", path, lineno);
+            goto out;
+        }
+    }
+    if (!have_end) {
+        ms_text_errf(err, en, "%s: truncated (no 'end' record)", path);
+        goto out;
+    }
+    rc = 0;
+out:
+    free(text);
+    return rc;
+}
+
+/* The sweep's settings from the first shard's header. */
+static int runs_settings(sweep *s, const char *hdr, const char *dir)
+{
+    char veh[4200] = "", sel[32], pair[32], mate[32], mut[32], basis[16];
+    ms_ga_settings *g = &s->c.set;
+    int avg = 0, best = 0;
+    const char *l = hdr;
+    int ok = sscanf(l, "vehicle %4199s", veh) == 1;
+    l = strchr(l, '\n');
+    ok = ok && l && sscanf(l + 1, "ga %u %31s %31s %31s %31s %u %u %u %u %u %d %la %d %la %la %la %" SCNu64, &g->pop,
+                           sel, pair, mate, mut, &g->mutation_rate, &g->n_elite, &g->tournament_size, &g->max_gen,
+                           &g->stall_gen, &avg, &g->avg_target, &best, &g->best_target, &g->sbx_eta, &g->pm_eta,
+                           &g->seed) == 17;
+    ok = ok && ms_ga_selection_parse(sel, &g->selection) && ms_ga_pairing_parse(pair, &g->pairing) &&
+         ms_ga_mating_parse(mate, &g->mating) && ms_ga_mutation_parse(mut, &g->mutation);
+    g->use_avg_target = avg != 0;
+    g->use_best_target = best != 0;
+    l = ok ? strchr(l + 1, '\n') : NULL;
+    ok = ok && l && sscanf(l + 1, "seeds %" SCNu64, &s->n_seeds) == 1;
+    l = ok ? strchr(l + 1, '\n') : NULL;
+    ok = ok && l && sscanf(l + 1, "lane_basis %15s", basis) == 1;
+    s->dlc_track = ok && !strcmp(basis, "track");
+    l = ok ? strchr(l + 1, '\n') : NULL;
+    ok = ok && l && sscanf(l + 1, "dlc_gens %" SCNu64, &s->dlc_gens) == 1;
+    l = ok ? strchr(l + 1, '\n') : NULL;
+    ok = ok && l && sscanf(l + 1, "dlc_b1 %d %la", &s->dlc_b1_given, &s->dlc_b1) == 2;
+    l = ok ? strchr(l + 1, '\n') : NULL;
+    int n = 0, used = 0;
+    ok = ok && l && sscanf(l + 1, "biases %d%n", &n, &used) == 1 && n >= 1 && n <= SWEEP_MAX;
+    const char *p = ok ? l + 1 + used : NULL;
+    for (int b = 0; ok && b < n; b++) {
+        char *end;
+        s->bl.b1[b] = strtod(p, &end);
+        ok = end != p;
+        p = end;
+    }
+    s->bl.n = ok ? n : 0;
+    if (!ok) {
+        fprintf(stderr, "steeropt merge: %s/%s: its settings cannot be read\n", dir, SWEEP_RUNS_FILE);
+        return 1;
+    }
+    if (strcmp(veh, "builtin")) {
+        snprintf(s->c.vehicle_path_buf, sizeof s->c.vehicle_path_buf, "%s", veh);
+        s->c.vehicle_path = s->c.vehicle_path_buf;
+    }
+    return 0;
+}
+
+int sweep_merge(const char *const *dirs, uint32_t n, const char *out_dir, unsigned threads, int quiet)
+{
+    sweep *s = &g_sweep;
+    memset(s, 0, sizeof *s);
+    common_defaults(&s->c);
+    s->c.quiet = quiet;
+    const double t0 = now_s();
+    static char hdr0[8192], hdr[8192];
+    char err[1200];
+    /* the first shard's header gives the biases, so its runs can be placed */
+    ms_shard sh;
+    if (runs_read(s, dirs[0], hdr0, sizeof hdr0, &sh, err, sizeof err) && s->bl.n == 0) {
+        /* the biases come from the header: read it, then the runs again */
+    }
+    memset(s->done, 0, sizeof s->done);
+    if (runs_settings(s, hdr0, dirs[0]))
+        return 1;
+    unsigned char seen[MS_SHARD_MAX + 1] = { 0 };
+    for (uint32_t d = 0; d < n; d++) {
+        err[0] = '\0';
+        if (runs_read(s, dirs[d], hdr, sizeof hdr, &sh, err, sizeof err)) {
+            fprintf(stderr, "steeropt merge: %s\n", err);
+            return 1;
+        }
+        if (strcmp(hdr, hdr0)) {
+            fprintf(stderr, "steeropt merge: %s: its sweep settings differ from %s's (not shards of one sweep)\n",
+                    dirs[d], dirs[0]);
+            return 1;
+        }
+        if (sh.count != n || seen[sh.index]) {
+            fprintf(stderr, "steeropt merge: %s is shard %u/%u: the merge needs shards 1..%u of %u, each once\n",
+                    dirs[d], sh.index, sh.count, n, n);
+            return USAGE_ERR;
+        }
+        seen[sh.index] = 1;
+    }
+    for (int b = 0; b < s->bl.n; b++)
+        if (!s->done[b]) {
+            fprintf(stderr, "steeropt merge: bias %d (b1 %.2f) was not run by shard %u/%u (is it complete?)\n", b + 1,
+                    s->bl.b1[b], (unsigned)b % n + 1u, n);
+            return 1;
+        }
+    if (setup_vehicle(&s->c))
+        return USAGE_ERR;
+    if (make_out_dir(out_dir))
+        return 1;
+    const ms_shard whole = { 1, 1 };
+    if (runs_write(s, out_dir, &whole)) {
+        fprintf(stderr, "steeropt merge: %s/%s: %s\n", out_dir, SWEEP_RUNS_FILE, strerror(errno));
+        return 1;
+    }
+    s->threads = threads ? threads : ms_ga_pool_cores();
+    ms_turn_opts_default(&s->to);
+    return sweep_report(s, out_dir, now_s() - t0);
 }
