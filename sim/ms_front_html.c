@@ -34,7 +34,7 @@ static void esc(FILE *f, const char *t)
 
 /* ---- the front plot ---------------------------------------------------------------------- */
 
-#define FW 900
+#define FW 1000
 #define FH 560
 #define PX 90.0
 #define PY 50.0
@@ -203,6 +203,7 @@ static const char page_css[] =
     "tr.sel{background:#fff3c4!important}td.pass{color:#207020;font-weight:bold}td.fail{color:#b02020;font-weight:bold}\n"
     "code{background:#f4f4f4;padding:1px 4px}#detail{border:1px solid #ccc;padding:0.6em 1em;margin:1em 0;background:#fcfcfc}\n"
     "#selfcheck{color:#888;font-size:0.8em}dl{display:grid;grid-template-columns:max-content auto;gap:2px 1em}\n"
+    "#detail dl{grid-template-columns:repeat(4,max-content minmax(6em,max-content))}\n"
     "dt{font-weight:bold}dd{margin:0}\n";
 
 /* The error collector runs first, so an error in the page's own script is counted too. */
@@ -296,6 +297,9 @@ static const char *const page_js[] = {
     "  document.getElementById('selfcheck').textContent=s;\n"
     "}\n"
     "selfcheck();\n"
+    /* a link to a point: report.html#point-K opens it */
+    "function fromHash(){var m=/^#point-(\\d+)$/.exec(location.hash);if(m)select(m[1]);}\n"
+    "window.addEventListener('hashchange',fromHash);fromHash();\n"
     "})();\n",
     NULL,
 };

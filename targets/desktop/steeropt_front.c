@@ -1176,6 +1176,12 @@ int cmd_front(int argc, char **argv)
         study_free(fs);
         return 1;
     }
+    if (!resumed && fs->shard.count == 1) {
+        /* a whole study: no shard mark of an earlier run in the same directory */
+        char sp[1100];
+        path_in(sp, sizeof sp, fs->dir, FRONT_SHARD_FILE);
+        unlink(sp);
+    }
     stop_on_signals();
     fs->t0 = now_s();
     r = evolve(fs, resumed);

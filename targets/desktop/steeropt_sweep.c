@@ -355,8 +355,10 @@ int cmd_sweep(int argc, char **argv)
 
 /* ---- merge ------------------------------------------------------------------------------ */
 
-/* Read dir's sweep_runs.txt: its header lines into hdr (compared between shards), the shard, the runs. */
-static int runs_read(sweep *s, const char *dir, char *hdr, size_t hdr_cap, ms_shard *sh, char *err, size_t en)
+/* Read dir's sweep_runs.txt: its header lines into hdr (compared between shards), the shard, and
+ * (unless header_only) the runs. */
+static int runs_read(sweep *s, const char *dir, int header_only, char *hdr, size_t hdr_cap, ms_shard *sh, char *err,
+                     size_t en)
 {
     char path[1100];
     path_in(path, sizeof path, dir, SWEEP_RUNS_FILE);
@@ -381,6 +383,8 @@ static int runs_read(sweep *s, const char *dir, char *hdr, size_t hdr_cap, ms_sh
         } else if (!have_shard) {
             bad = ms_shard_parse(line + 6, sh);
             have_shard = 1;
+        } else if (header_only) {
+            continue;
         } else if (!strcmp(line, "end")) {
             have_end = 1;
         } else {
@@ -405,7 +409,7 @@ static int runs_read(sweep *s, const char *dir, char *hdr, size_t hdr_cap, ms_sh
             goto out;
         }
     }
-    if (!have_end) {
+    if (!have_shard || (!header_only && !have_end)) {
         ms_text_errf(err, en, "%s: truncated (no 'end' record)", path);
         goto out;
     }
@@ -472,18 +476,18 @@ int sweep_merge(const char *const *dirs, uint32_t n, const char *out_dir, unsign
     const double t0 = now_s();
     static char hdr0[8192], hdr[8192];
     char err[1200];
-    /* the first shard's header gives the biases, so its runs can be placed */
+    /* the first shard's header gives the settings and the biases, so every shard's runs can be placed */
     ms_shard sh;
-    if (runs_read(s, dirs[0], hdr0, sizeof hdr0, &sh, err, sizeof err) && s->bl.n == 0) {
-        /* the biases come from the header: read it, then the runs again */
+    if (runs_read(s, dirs[0], 1, hdr0, sizeof hdr0, &sh, err, sizeof err)) {
+        fprintf(stderr, "steeropt merge: %s\n", err);
+        return 1;
     }
-    memset(s->done, 0, sizeof s->done);
     if (runs_settings(s, hdr0, dirs[0]))
         return 1;
     unsigned char seen[MS_SHARD_MAX + 1] = { 0 };
     for (uint32_t d = 0; d < n; d++) {
         err[0] = '\0';
-        if (runs_read(s, dirs[d], hdr, sizeof hdr, &sh, err, sizeof err)) {
+        if (runs_read(s, dirs[d], 0, hdr, sizeof hdr, &sh, err, sizeof err)) {
             fprintf(stderr, "steeropt merge: %s\n", err);
             return 1;
         }
