@@ -18,7 +18,7 @@ README_DLC=3.344342,2.802952,3.716595,3.327223,3.000874,4.473661,4.272850,5.1923
 run help_steersim - - -- $S --help
 for c in turn dlc slc; do run help_steersim_$c - - -- $S $c --help; done
 run help_steeropt - - -- $O --help
-for c in turn dlc calibrate sweep sphere; do run help_steeropt_$c - - -- $O $c --help; done
+for c in turn dlc calibrate sweep front merge sphere; do run help_steeropt_$c - - -- $O $c --help; done
 run help_steerd - - -- $SD --help
 run help_steerplant - - -- $P --help
 run help_ms_dbcgen - - -- $B/ms_dbcgen --help
@@ -54,6 +54,15 @@ run steeropt_dlc_study_run6 - "$DLC_FILES" -- $O dlc --config tests/regress/run6
 run steeropt_calibrate - '@D/calibrated.txt @D/generations.csv' -- $O calibrate --pop 8 --max-gen 2 --polish 12 --threads 2 --quiet --out @D
 run steeropt_sweep - '@D/sweep.csv @D/tradeoff.svg' -- $O sweep --b1 0.4,0.7 --pop 8 --max-gen 3 --threads 2 --quiet --out @D
 run steeropt_sweep_dlcga - '@D/sweep.csv' -- $O sweep --b1 0.5 --pop 6 --max-gen 2 --dlc-gens 2 --threads 2 --quiet --out @D
+FRONT_FILES='@D/front.csv @D/front_checks.txt @D/generations.csv @D/checkpoint.txt @D/front.svg @D/hypervolume.svg @D/front_1/best.cfg @D/report.html'
+run steeropt_front - "$FRONT_FILES" -- $O front --pop 8 --max-gen 3 --seed 2 --dlc-budget 200 --threads 2 --quiet --out @D --html @D/report.html
+run steeropt_front_no_dlc - '@D/front.csv @D/generations.csv' -- $O front --pop 10 --max-gen 6 --seed 4 --dlc-budget 0 --threads 2 --quiet --out @D
+front_merge() { # D front-options...: the study in three shards, then steeropt merge into D (its stdout)
+  local d=$1 i; shift
+  for i in 1 2 3; do $O front "$@" --shard $i/3 --out "$d/s$i" > /dev/null 2>&1 || return 1; done
+  $O merge "$d/s3" "$d/s1" "$d/s2" --out "$d/m" --threads 2 --quiet
+}
+run steeropt_merge_front - '@D/m/front.csv @D/m/front_checks.txt @D/m/front_1/best.cfg' -- front_merge @D --pop 8 --max-gen 3 --seed 2 --dlc-budget 200 --threads 2 --quiet
 run steeropt_sphere - '@D/generations.csv @D/checkpoint.txt' -- $O sphere --max-gen 40 --pop 12 --seed 7 --threads 2 --quiet --out @D
 
 # ---- the HIL plant's figures (README "HIL bench on SocketCAN"; tests/hil/hil_guest.sh
