@@ -1,6 +1,7 @@
 /* ms_plots.c - maneuver plots (see ms_plots.h). */
 #include "ms_plots.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -237,7 +238,7 @@ static int finish(ms_svg *s, cols *c, const char *path, char *err, size_t errlen
     }
     free_cols(c);
     if (!ms_svg_close(s)) {
-        snprintf(err, errlen, "%s: write failed (file not created)", path);
+        snprintf(err, errlen, "%s: write failed (file not created): %s", path, ms_atomic_strerror(errno));
         return -1;
     }
     return 0;
@@ -296,7 +297,7 @@ static int plot_dlc(const char *path, FILE *stream, const char *idp, const ms_tr
     const int height = (int)(50 + top_h + 90 + CLEARANCE_PANEL_HEIGHT + TIME_PANELS_HEIGHT);
     ms_svg s;
     if (!open_doc(&s, stream ? NULL : path, stream, idp, 1200, height, title)) {
-        snprintf(err, errlen, "%s: cannot create its temp file", path);
+        snprintf(err, errlen, "%s: cannot create: %s", path, ms_atomic_strerror(errno));
         return -1;
     }
     cols c = { .len = tr->n };
@@ -423,7 +424,7 @@ static int plot_turn(const char *path, FILE *stream, const char *idp, const ms_t
     const int height = (int)(50 + top + 90 + TIME_PANELS_HEIGHT);
     ms_svg s;
     if (!open_doc(&s, stream ? NULL : path, stream, idp, 1200, height, title)) {
-        snprintf(err, errlen, "%s: cannot create its temp file", path);
+        snprintf(err, errlen, "%s: cannot create: %s", path, ms_atomic_strerror(errno));
         return -1;
     }
     size_t n = tr->n;

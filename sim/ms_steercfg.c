@@ -88,7 +88,7 @@ int ms_steercfg_parse_deg(const char *text, unsigned n_axles, int32_t *mdeg, cha
     for (unsigned k = 0; k < n && k < 2u * MS_MAX_AXLES; k++) {
         double d;
         int32_t m;
-        if (ms_text_number(tok[k], &d) != 0 || ms_maxangle_deg_to_mdeg(d, &m) != 0)
+        if (ms_text_number(ms_text_trim(tok[k]), &d) != 0 || ms_maxangle_deg_to_mdeg(d, &m) != 0)
             return ms_text_errf(err, errlen,
                         "--angles = '%s' is invalid: value %u ('%s') (allowed: %u comma-separated maximum angles "
                         "in degrees, each within [-90, 90] with at most 3 decimals, order L1..L%u,R1..R%u)",
@@ -113,10 +113,11 @@ int ms_steercfg_parse_mdeg(const char *text, unsigned n_axles, int32_t *mdeg, ch
                     nw);
     const unsigned n = split_commas(text, buf, sizeof buf, tok, 2u * MS_MAX_AXLES);
     for (unsigned k = 0; k < n && k < 2u * MS_MAX_AXLES; k++) {
-        char *t = ms_text_trim(tok[k]), *end;
-        errno = 0;
-        const long v = strtol(t, &end, 10);
-        if (end == t || *end || errno || v < -MS_MAXANGLE_LIMIT_MDEG || v > MS_MAXANGLE_LIMIT_MDEG)
+        const char *t = ms_text_trim(tok[k]);
+        uint64_t u = 0;   /* decimal digits only, after an optional minus */
+        const int bad = ms_text_uint(t[0] == '-' ? t + 1 : t, 0, (uint64_t)MS_MAXANGLE_LIMIT_MDEG, &u);
+        const long v = t[0] == '-' ? -(long)u : (long)u;
+        if (bad)
             return ms_text_errf(err, errlen, "'%s' is not a list of integers in [%d, %d] (value %u: '%s')", text,
                         -MS_MAXANGLE_LIMIT_MDEG, MS_MAXANGLE_LIMIT_MDEG, k + 1u, t);
         if (k < nw)

@@ -93,7 +93,7 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     double final_genes[MS_DLC_GENES_MAX];
     memcpy(final_genes, ga_best, da->d.n_genes * sizeof final_genes[0]);
     int refined = 0, rc = 0;
-    char path[1100], err[256];
+    char path[PATH_CAP], err[256];
     if (da->polish && !ga_enough) {
         double pc;
         const unsigned pe = ms_prob_dlc_polish(&da->d, ga_best, da->polish, final_genes, &pc);
@@ -103,7 +103,8 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
         ms_lane_params_to_array(&pl, pa);
         printf("polish_evaluations=%u\npolished_cost_mm=%.3f\npolished_passed=%d\n", pe, pc, pc <= 0.0 ? 1 : 0);
         print_params("polished_params", pa, 6);
-        path_in(path, sizeof path, dir, "polished_params.txt");
+        if (path_in(path, sizeof path, dir, "polished_params.txt"))
+            return -1;
         char cm[160];
         snprintf(cm, sizeof cm, "eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 after the refinement (steersim dlc "
                                 "--params); cost %.3f mm", pc);
@@ -138,11 +139,17 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     printf("dlc_status=%s\ncost_mm=%.3f\n", ms_dlc_status_name(st), r.cost_mm);
     ms_report_dlc(stdout, &rep.opts, &lp, &r);
     printf("\n");
-    path_in(path, sizeof path, dir, "best_params.txt");
+    if (path_in(path, sizeof path, dir, "best_params.txt")) {
+        free(buf);
+        return -1;
+    }
     if (write_params_file(path, "eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 (steersim dlc --params)", arr, dec))
         rc = -1;
     printf("best_params_file=%s\n", path);
-    path_in(path, sizeof path, dir, "dlc.svg");
+    if (path_in(path, sizeof path, dir, "dlc.svg")) {
+        free(buf);
+        return -1;
+    }
     if (ms_plot_dlc_svg(path, &tr, &r, da->d.vp, "best individual: double lane change", err, sizeof err)) {
         fprintf(stderr, "steeropt: %s: %s\n", path, err);
         rc = -1;
@@ -275,14 +282,21 @@ int cmd_dlc(int argc, char **argv)
     }
     int free_b1 = !b1_given;
     if (c.resume_dir) {
+        /* the problem's settings from the checkpoint, each range-checked: never guessed */
+        char err[300] = "";
         const char *s = ms_ckpt_extra(&h, "angles_deg");
         if (!s || parse_angles("checkpoint angles_deg", s, mdeg))
             return 1;
-        /* checkpoints written before b1 became free by default lack free_b1 when b1 was fixed */
-        s = ms_ckpt_extra(&h, "free_b1");
-        free_b1 = s && !strcmp(s, "1");
-        if (!free_b1 && (s = ms_ckpt_extra(&h, "b1")))
-            b1 = strtod(s, NULL);
+        uint64_t fb = 0;   /* absent in checkpoints of a fixed b1 written before b1 became free by default */
+        if (ms_ckpt_extra_uint(&h, "free_b1", 0, 1, &fb, err, sizeof err) < 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
+        free_b1 = fb != 0;
+        if (!free_b1 && ms_ckpt_extra_number(&h, "b1", 0.5, 10.0, &b1, err, sizeof err) != 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err[0] ? err : "checkpoint lacks extra b1");
+            return 1;
+        }
         if ((s = ms_ckpt_extra(&h, "lane_basis"))) {
             if (strcmp(s, "width") && strcmp(s, "track")) {
                 fprintf(stderr, "steeropt: checkpoint lane_basis '%s' (allowed: width, track; the body basis "
@@ -303,11 +317,15 @@ int cmd_dlc(int argc, char **argv)
             }
             wide = !strcmp(s, "wide");
         }
-        /* checkpoints written before the refinement was on by default lack the key: no refinement */
-        s = ms_ckpt_extra(&h, "polish");
-        polish = s ? strtoull(s, NULL, 10) : 0;
-        if ((s = ms_ckpt_extra(&h, "margin_mm")))
-            margin = strtod(s, NULL);
+        /* absent (checkpoints written before the refinement was on by default): no refinement, no margin */
+        polish = 0;
+        uint64_t pol = 0;
+        if (ms_ckpt_extra_uint(&h, "polish", 0, 10000000, &pol, err, sizeof err) < 0 ||
+            ms_ckpt_extra_number(&h, "margin_mm", 0.0, 1000.0, &margin, err, sizeof err) < 0) {
+            fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
+            return 1;
+        }
+        polish = pol;
     }
     dlc_app da;
     ms_dlc_opts o;
@@ -321,10 +339,28 @@ int cmd_dlc(int argc, char **argv)
     const ms_dlc_ranges ranges = wide ? ms_dlc_ranges_wide() : ms_dlc_ranges_thesis();
     if (!ms_prob_dlc_init_ex(&da.d, c.vehicle, &o, mdeg, b1, free_b1 != 0, b1_range[0], b1_range[1], &ranges))
         return need_4_axles();
+    /* the steering configuration is checked before the GA: with a refused one every
+     * evaluation would fail and the run report a meaningless best */
+    {
+        ms_steer_cfg cfg;
+        ms_cfg_result cres;
+        if (ms_steercfg_for_vehicle(c.vehicle, mdeg, &cfg, &cres) != MS_CFG_OK) {
+            char why[400];
+            ms_steercfg_error_text(&cfg, &cres, why, sizeof why);
+            fprintf(stderr, "steeropt dlc: the maximum angles %.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f are not a valid "
+                            "steering configuration: %s\n",
+                    mdeg[0] / 1000.0, mdeg[1] / 1000.0, mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0,
+                    mdeg[5] / 1000.0, mdeg[6] / 1000.0, mdeg[7] / 1000.0, why);
+            return USAGE_ERR;
+        }
+    }
     ms_ga_problem p;
     ms_prob_dlc_problem(&da.d, &p);
     app a;
-    app_init(&a, "dlc", &c, &p, free_b1 ? ms_dlc_gene_name_free_b1 : ms_dlc_gene_name, dlc_report, &da);
+    if (app_init(&a, "dlc", &c, &p, free_b1 ? ms_dlc_gene_name_free_b1 : ms_dlc_gene_name, dlc_report, &da))
+        return 1;
+    a.files[0] = "best_params.txt";
+    a.files[1] = "dlc.svg";   /* polished_params.txt only when the refinement ran: not listed */
     add_extra(&a, "angles_deg", "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", mdeg[0] / 1000.0, mdeg[1] / 1000.0,
               mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0, mdeg[5] / 1000.0, mdeg[6] / 1000.0,
               mdeg[7] / 1000.0);

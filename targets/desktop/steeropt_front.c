@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ms_atomic_file.h"
@@ -107,7 +108,8 @@ static const char front_help[] =
     "NSGA-II settings are the common --pop (even, default 40), --max-gen (default 150), --mating\n"
     "(default single-point), --mutation (default reset), --mutation-rate, --seed; selection is by\n"
     "rank and crowding distance, so --selection, --pairing, --elite, --tournament, --stall-gen and\n"
-    "the targets do not apply.\n";
+    "the targets do not apply.  --resume DIR takes every NSGA-II setting from the checkpoint\n"
+    "(--max-gen included: a longer run is a new run).\n";
 
 /* ---- small helpers ------------------------------------------------------------------- */
 
@@ -793,8 +795,10 @@ static int write_point_files(const front_study *fs, uint32_t i, const ms_front_h
 {
     char sub[1100], path[1200], extra[600];
     snprintf(sub, sizeof sub, "%s/front_%u", dir, i + 1u);
-    if (make_out_dir(sub))
+    if (mkdir(sub, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "steeropt front: %s: cannot create: %s\n", sub, strerror(errno));
         return -1;
+    }
     ms_maxangles ma = { 4, { 0 } };
     ms_prob_turn_mdeg(pt_genes(fs, i), ma.thesis_mdeg);
     snprintf(extra, sizeof extra,
@@ -1112,6 +1116,8 @@ static int shard_file(const char *dir, ms_shard *sh, int write)
     return ok && ms_shard_parse(buf + 6, sh) == 0 ? 0 : -1;
 }
 
+static int front_in_dir(front_study *fs);
+
 int cmd_front(int argc, char **argv)
 {
     front_study *fs = &g_front;
@@ -1148,6 +1154,19 @@ int cmd_front(int argc, char **argv)
         return ms_cli_bad_value("steeropt front", "--dlc-budget", v, "0 (no lane-change checks) or 200 .. 10000000");
     }
     fs->dir = fs->c.resume_dir ? fs->c.resume_dir : (fs->c.out_dir ? fs->c.out_dir : "build/steeropt-front");
+    /* one run per directory: the lock comes before anything there is read or written */
+    ms_outdir od;
+    if (open_out_dir(&od, fs->c.resume_dir ? "--resume" : "--out", fs->dir, fs->c.quiet))
+        return 1;
+    r = front_in_dir(fs);
+    ms_outdir_close(&od);
+    return r;
+}
+
+/* cmd_front in its locked directory fs->dir. */
+static int front_in_dir(front_study *fs)
+{
+    int r;
     const int resumed = fs->c.resume_dir != NULL;
     if (resumed) {
         if ((r = restore_study(fs, fs->dir)))
@@ -1167,10 +1186,6 @@ int cmd_front(int argc, char **argv)
         return r;
     }
     study_extras(fs);
-    if (make_out_dir(fs->dir)) {
-        study_free(fs);
-        return 1;
-    }
     if (!resumed && fs->shard.count > 1 && shard_file(fs->dir, &fs->shard, 1)) {
         fprintf(stderr, "steeropt front: %s/%s: %s\n", fs->dir, FRONT_SHARD_FILE, strerror(errno));
         study_free(fs);
@@ -1330,7 +1345,8 @@ int front_merge(const char *const *dirs, uint32_t n, const char *out_dir, const 
             r = 1;
         }
     (void)seen_mask_n;
-    if (r == 0 && make_out_dir(out_dir))
+    ms_outdir od = { .fd = -1 };
+    if (r == 0 && open_out_dir(&od, "--out", out_dir, fs->c.quiet))
         r = 1;
     if (r == 0) {
         char to[1100];
@@ -1353,6 +1369,7 @@ int front_merge(const char *const *dirs, uint32_t n, const char *out_dir, const 
         r = report(fs, out_dir);
         printf("wall_s=%.3f\n", now_s() - fs->t0);
     }
+    ms_outdir_close(&od);
     study_free(fs);
     return r;
 }

@@ -30,21 +30,18 @@ typedef struct {
     int n;
 } bias_list;
 
-/* --b1 LIST: 1 .. SWEEP_MAX comma-separated biases in [0, 1]. */
+/* --b1 LIST: 1 .. SWEEP_MAX comma-separated biases in [0, 1], read whole. */
 static int opt_bias_list(const char *prog, const char *opt, const char *val, void *dst)
 {
     bias_list *l = dst;
-    char buf[512];
-    snprintf(buf, sizeof buf, "%s", val ? val : "");
-    char *save = NULL;
-    l->n = 0;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (l->n >= SWEEP_MAX || parse_f(opt, tok, 0.0, 1.0, &l->b1[l->n]))
-            return l->n >= SWEEP_MAX ? ms_cli_bad_value(prog, opt, val, "at most 32 biases in [0, 1]") : USAGE_ERR;
-        l->n++;
+    l->n = ms_cli_numbers(val, l->b1, SWEEP_MAX);
+    int ok = l->n >= 1;
+    for (int i = 0; ok && i < l->n; i++)
+        ok = l->b1[i] >= 0.0 && l->b1[i] <= 1.0;
+    if (!ok) {
+        l->n = 0;
+        return ms_cli_bad_value(prog, opt, val, "1 to 32 comma-separated biases in [0, 1]");
     }
-    if (l->n == 0)
-        return ms_cli_bad_value(prog, opt, val, "comma-separated biases in [0, 1]");
     return 0;
 }
 
@@ -260,9 +257,13 @@ static int sweep_report(sweep *s, const char *dir, double wall_s)
                "b1_%.2f_dlc_passed=%d\n",
                b1, s->rad[b], b1, s->slip[b], b1, s->J[b], b1, s->cost[b], b1, s->passed[b]);
     }
-    char path[1100];
-    path_in(path, sizeof path, dir, "sweep.csv");
-    rc |= sweep_csv(s, path);
+    char path[PATH_CAP];
+    if (path_in(path, sizeof path, dir, "sweep.csv"))
+        return 1;
+    if (sweep_csv(s, path)) {
+        fprintf(stderr, "steeropt: %s: %s\n", path, ms_atomic_strerror(errno));
+        rc = 1;
+    }
     printf("sweep_csv=%s\n", path);
     ms_turn_result orig;
     double ox = NAN, oy = NAN;
@@ -271,7 +272,8 @@ static int sweep_report(sweep *s, const char *dir, double wall_s)
         oy = orig.max_slip_deg;
         printf("original_radius_mm=%.3f\noriginal_max_slip_deg=%.4f\n", ox, oy);
     }
-    path_in(path, sizeof path, dir, "tradeoff.svg");
+    if (path_in(path, sizeof path, dir, "tradeoff.svg"))
+        return 1;
     rc |= sweep_svg(s, path, ox, oy);
     printf("tradeoff_svg=%s\n", path);
     printf("\n%6s %12s %12s %10s %14s\n", "b1", "radius (mm)", "slip (deg)", "J", "DLC cost (mm)");
@@ -319,14 +321,53 @@ int cmd_sweep(int argc, char **argv)
             s->bl.b1[s->bl.n] = 0.3 + 0.1 * s->bl.n;
     if (setup_vehicle(&s->c))
         return USAGE_ERR;
+    ms_turn_opts_default(&s->to);
+    /* everything checked before the first of many runs: the settings of both GAs
+     * on their problems, the vehicle, the output directory (locked for this run) */
+    {
+        ms_prob_turn t;
+        ms_ga_problem p;
+        const char *field = NULL;
+        if (!ms_prob_turn_init(&t, s->c.vehicle, &s->to, MS_TURN_FIT_BIASED, s->bl.b1[0]))
+            return need_4_axles();
+        ms_prob_turn_problem(&t, &p);
+        if (ms_ga_check(&s->c.set, &p, &field) != MS_GA_OK) {
+            fprintf(stderr, "steeropt: setting %s is not allowed for the turning optimisation\n", field);
+            return USAGE_ERR;
+        }
+        if (s->dlc_gens > 0) {
+            ms_prob_dlc d;
+            ms_dlc_opts dop;
+            ms_dlc_opts_default(&dop);
+            double blo, bhi;
+            ms_prob_dlc_b1_range(&dop, &blo, &bhi);
+            ms_ga_settings ds = s->c.set;
+            ds.max_gen = (uint32_t)s->dlc_gens;
+            ds.selection = MS_GA_SEL_FITTEST_HALF;
+            ds.pairing = MS_GA_PAIR_RANDOM;
+            ds.mating = MS_GA_MATE_SINGLE_POINT;
+            ds.mutation = MS_GA_MUT_RESET;
+            if (!ms_prob_dlc_init_ex(&d, s->c.vehicle, &dop, ms_maxangles_original.thesis_mdeg, s->dlc_b1,
+                                     !s->dlc_b1_given, blo, bhi, NULL))
+                return need_4_axles();
+            ms_prob_dlc_problem(&d, &p);
+            if (ms_ga_check(&ds, &p, &field) != MS_GA_OK) {
+                fprintf(stderr, "steeropt: setting %s is not allowed for the lane-change GA (--dlc-gens, %u genes)\n",
+                        field, p.n_genes);
+                return USAGE_ERR;
+            }
+        }
+    }
     const char *dir = s->c.out_dir ? s->c.out_dir : "build/steeropt-sweep";
-    if (make_out_dir(dir))
+    ms_outdir od;
+    if (open_out_dir(&od, "--out", dir, s->c.quiet))
         return 1;
     s->threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
-    if (ms_ga_pool_start(&s->pool, s->threads))
+    if (ms_ga_pool_start(&s->pool, s->threads)) {
+        ms_outdir_close(&od);
         return 1;
+    }
     stop_on_signals();
-    ms_turn_opts_default(&s->to);
     int rc = 0;
     const double t0 = now_s();
     for (int b = 0; b < s->bl.n && rc == 0; b++) {
@@ -339,8 +380,10 @@ int cmd_sweep(int argc, char **argv)
         }
     }
     ms_ga_pool_stop(&s->pool);
-    if (rc)
+    if (rc) {
+        ms_outdir_close(&od);
         return stop_requested() ? 130 : rc;
+    }
     if (s->shard.count > 1) {
         int mine = 0;
         for (int b = 0; b < s->bl.n; b++)
@@ -348,9 +391,12 @@ int cmd_sweep(int argc, char **argv)
         printf("problem=sweep\nshard=%u/%u\nbiases=%d\nshard_biases=%d\nthreads=%u\nwall_s=%.3f\n"
                "merge=steeropt merge DIR1 .. DIR%u --out DIR\n", s->shard.index, s->shard.count, s->bl.n, mine,
                s->threads, now_s() - t0, s->shard.count);
+        ms_outdir_close(&od);
         return 0;
     }
-    return sweep_report(s, dir, now_s() - t0);
+    rc = sweep_report(s, dir, now_s() - t0);
+    ms_outdir_close(&od);
+    return rc;
 }
 
 /* ---- merge ------------------------------------------------------------------------------ */
@@ -511,14 +557,18 @@ int sweep_merge(const char *const *dirs, uint32_t n, const char *out_dir, unsign
         }
     if (setup_vehicle(&s->c))
         return USAGE_ERR;
-    if (make_out_dir(out_dir))
+    ms_outdir od;
+    if (open_out_dir(&od, "--out", out_dir, quiet))
         return 1;
     const ms_shard whole = { 1, 1 };
     if (runs_write(s, out_dir, &whole)) {
-        fprintf(stderr, "steeropt merge: %s/%s: %s\n", out_dir, SWEEP_RUNS_FILE, strerror(errno));
+        fprintf(stderr, "steeropt merge: %s/%s: %s\n", out_dir, SWEEP_RUNS_FILE, ms_atomic_strerror(errno));
+        ms_outdir_close(&od);
         return 1;
     }
     s->threads = threads ? threads : ms_ga_pool_cores();
     ms_turn_opts_default(&s->to);
-    return sweep_report(s, out_dir, now_s() - t0);
+    const int rc = sweep_report(s, out_dir, now_s() - t0);
+    ms_outdir_close(&od);
+    return rc;
 }

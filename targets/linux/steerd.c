@@ -99,6 +99,10 @@ int main(int argc, char **argv)
     if (pr)
         return pr == MS_CLI_HELP ? 0 : pr;
 
+    /* the log's path is checked before the node starts (not at its end) */
+    const char *const log_path[1] = {d.opt.log}, *const log_opt[1] = {"--log"};
+    if (ms_cli_outputs_ok("steerd", log_path, log_opt, 1))
+        return 2;
     ms_steer_cfg cfg = ms_cfg_original;
     ms_steer_params par = ms_steer_params_default;
     ms_node_cfg ncfg = ms_node_cfg_default;
@@ -128,7 +132,7 @@ int main(int argc, char **argv)
     if (d.opt.log) {
         if (ms_atomic_open(&log_file, d.opt.log) != 0) {
             const int e = errno;
-            fprintf(stderr, "steerd: --log: cannot create a temp file for '%s': %s\n", d.opt.log, strerror(e));
+            fprintf(stderr, "steerd: --log: cannot create a temp file for '%s': %s\n", d.opt.log, ms_atomic_strerror(e));
             return e == ENAMETOOLONG ? 2 : 1;
         }
         d.log = log_file.f;
@@ -170,7 +174,7 @@ int main(int argc, char **argv)
     int rc = 0;
     if (d.log) {
         if (ms_atomic_commit(&log_file) != 0) {
-            fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, strerror(errno));
+            fprintf(stderr, "steerd: --log: cannot write '%s': %s\n", d.opt.log, ms_atomic_strerror(errno));
             rc = 1;
         }
         d.log = NULL;

@@ -221,5 +221,6 @@ chk_usage shard_zero "--shard = '0/3'" front --shard 0/3
 chk_usage hv_ref "--hv-ref = '8000'" front --hv-ref 8000
 chk_usage sweep_file 'not a steeropt sweep.csv' front --sweep "$T/a/front.csv"
 chk_usage resume_settings '--resume takes the settings' front --resume "$T/a" --pop 20
+chk_usage resume_max_gen '--max-gen cannot be combined with --resume' front --resume "$T/a" --max-gen 20
 chk_usage merge_nothing 'no shard directories' merge
 chk_usage sweep_shard "--shard = '2/1'" sweep --shard 2/1
