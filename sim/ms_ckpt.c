@@ -16,28 +16,19 @@
 #define LINE_MAX_CHARS 8192u
 #define FITNESS_MAX 1e15   /* |fitness| of any problem here, failures (-1e12) included */
 
-/* FNV-1a, 64 bit, over n bytes, continuing from h. */
-static uint64_t fnv1a(uint64_t h, const char *s, size_t n)
+uint64_t ms_ckpt_fnv1a(uint64_t h, const void *data, size_t n)
 {
+    const unsigned char *s = data;
     for (size_t i = 0; i < n; i++) {
-        h ^= (unsigned char)s[i];
+        h ^= s[i];
         h *= 1099511628211ull;
     }
     return h;
 }
 
-#define FNV_START 1469598103934665603ull
-
 /* ---- writer --------------------------------------------------------------- */
 
-typedef struct {
-    FILE *f;
-    uint64_t hash;
-    int bad;
-} writer;
-
-static void put(writer *w, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void put(writer *w, const char *fmt, ...)
+void ms_ckpt_put(ms_ckpt_writer *w, const char *fmt, ...)
 {
     char line[LINE_MAX_CHARS];
     va_list ap;
@@ -48,9 +39,16 @@ static void put(writer *w, const char *fmt, ...)
         w->bad = 1;   /* never reached with MS_GA_MAX_GENES genes; a cut record would be refused */
         return;
     }
-    w->hash = fnv1a(w->hash, line, (size_t)n);
+    w->hash = ms_ckpt_fnv1a(w->hash, line, (size_t)n);
     if (fputs(line, w->f) == EOF)
         w->bad = 1;
+}
+
+int ms_ckpt_put_end(ms_ckpt_writer *w)
+{
+    if (fprintf(w->f, "end %016" PRIx64 "\n", w->hash) < 0)
+        w->bad = 1;
+    return w->bad ? -1 : 0;
 }
 
 /* A word of the format: non-empty, at most cap - 1 bytes, no blank or line end. */
@@ -80,30 +78,30 @@ int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
     ms_atomic_file af;
     if (ms_atomic_open(&af, path) != 0)
         return -1;
-    writer w = {af.f, FNV_START, 0};
+    ms_ckpt_writer w = {af.f, MS_CKPT_FNV_START, 0};
     const ms_ga_settings *s = &ga->set;
     const uint32_t P = s->pop, n = ga->prob.n_genes;
-    put(&w, "%s %d\n", MAGIC, MS_CKPT_VERSION);
-    put(&w, "problem %s\nn_genes %" PRIu32 "\n", problem, n);
+    ms_ckpt_put(&w, "%s %d\n", MAGIC, MS_CKPT_VERSION);
+    ms_ckpt_put(&w, "problem %s\nn_genes %" PRIu32 "\n", problem, n);
     for (uint32_t i = 0; i < n_extra; i++)
-        put(&w, "extra %s %s\n", extra[i].key, extra[i].value);
-    put(&w, "pop %" PRIu32 "\nn_elite %" PRIu32 "\n", P, s->n_elite);
-    put(&w, "selection %s\npairing %s\nmating %s\nmutation %s\n", ms_ga_selection_name(s->selection),
+        ms_ckpt_put(&w, "extra %s %s\n", extra[i].key, extra[i].value);
+    ms_ckpt_put(&w, "pop %" PRIu32 "\nn_elite %" PRIu32 "\n", P, s->n_elite);
+    ms_ckpt_put(&w, "selection %s\npairing %s\nmating %s\nmutation %s\n", ms_ga_selection_name(s->selection),
         ms_ga_pairing_name(s->pairing), ms_ga_mating_name(s->mating), ms_ga_mutation_name(s->mutation));
-    put(&w, "mutation_rate %" PRIu32 "\ntournament_size %" PRIu32 "\n", s->mutation_rate, s->tournament_size);
-    put(&w, "sbx_eta %a\npm_eta %a\n", s->sbx_eta, s->pm_eta);
-    put(&w, "max_gen %" PRIu32 "\nstall_gen %" PRIu32 "\n", s->max_gen, s->stall_gen);
-    put(&w, "avg_target %d %a\nbest_target %d %a\n", s->use_avg_target ? 1 : 0, s->avg_target,
+    ms_ckpt_put(&w, "mutation_rate %" PRIu32 "\ntournament_size %" PRIu32 "\n", s->mutation_rate, s->tournament_size);
+    ms_ckpt_put(&w, "sbx_eta %a\npm_eta %a\n", s->sbx_eta, s->pm_eta);
+    ms_ckpt_put(&w, "max_gen %" PRIu32 "\nstall_gen %" PRIu32 "\n", s->max_gen, s->stall_gen);
+    ms_ckpt_put(&w, "avg_target %d %a\nbest_target %d %a\n", s->use_avg_target ? 1 : 0, s->avg_target,
         s->use_best_target ? 1 : 0, s->best_target);
-    put(&w, "seed %" PRIu64 "\n", s->seed);
-    put(&w, "generation %" PRIu32 "\nevaluations %" PRIu64 "\nlast_improvement %" PRIu32 "\n", ga->generation,
+    ms_ckpt_put(&w, "seed %" PRIu64 "\n", s->seed);
+    ms_ckpt_put(&w, "generation %" PRIu32 "\nevaluations %" PRIu64 "\nlast_improvement %" PRIu32 "\n", ga->generation,
         ga->evaluations, ga->last_improvement);
-    put(&w, "best_ever %a %a\n", ga->best_ever.fitness, ga->best_ever.violation);
-    put(&w, "rng %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %d %a\n", ga->rng.s[0], ga->rng.s[1],
+    ms_ckpt_put(&w, "best_ever %a %a\n", ga->best_ever.fitness, ga->best_ever.violation);
+    ms_ckpt_put(&w, "rng %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %d %a\n", ga->rng.s[0], ga->rng.s[1],
         ga->rng.s[2], ga->rng.s[3], ga->rng.have_spare ? 1 : 0, ga->rng.spare);
     for (uint32_t g = 0; g <= ga->generation; g++) {
         const ms_ga_gen_stats *h = &ga->hist[g];
-        put(&w, "hist %" PRIu32 " %a %a %a %" PRIu64 "\n", g, h->best, h->best_violation, h->average,
+        ms_ckpt_put(&w, "hist %" PRIu32 " %a %a %a %" PRIu64 "\n", g, h->best, h->best_violation, h->average,
             h->evaluations);
     }
     char line[LINE_MAX_CHARS];
@@ -113,10 +111,9 @@ int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
         const double *x = ms_ga_genes(ga, i);
         for (uint32_t k = 0; k < n && o < sizeof line; k++)
             o += (size_t)snprintf(line + o, sizeof line - o, " %a", x[k]);
-        put(&w, "%s\n", line);
+        ms_ckpt_put(&w, "%s\n", line);
     }
-    fprintf(af.f, "end %016" PRIx64 "\n", w.hash);
-    if (w.bad) {
+    if (ms_ckpt_put_end(&w)) {
         ms_atomic_abort(&af);
         errno = EIO;
         return -1;
@@ -139,7 +136,7 @@ static int parse_u32(const char *s, uint32_t lo, uint32_t hi, uint32_t *v)
 
 /* A C99 hex float as %a writes it ([-]0xH[.H*]p[+-]D), or "-inf" when
  * neg_inf, "inf" when pos_inf; never NaN. */
-static int parse_hex(const char *s, int neg_inf, int pos_inf, double *v)
+int ms_ckpt_hex(const char *s, int neg_inf, int pos_inf, double *v)
 {
     if (neg_inf && !strcmp(s, "-inf")) {
         *v = -INFINITY;
@@ -189,13 +186,13 @@ static int parse_hex(const char *s, int neg_inf, int pos_inf, double *v)
 /* A fitness: finite with |f| <= FITNESS_MAX, or -inf (a NaN result ranks so). */
 static int parse_fitness(const char *s, double *v)
 {
-    return parse_hex(s, 1, 0, v) || (isfinite(*v) && fabs(*v) > FITNESS_MAX) ? -1 : 0;
+    return ms_ckpt_hex(s, 1, 0, v) || (isfinite(*v) && fabs(*v) > FITNESS_MAX) ? -1 : 0;
 }
 
 /* A violation: >= 0, +inf allowed (a NaN violation ranks so). */
 static int parse_violation(const char *s, double *v)
 {
-    return parse_hex(s, 0, 1, v) || !(*v >= 0.0) ? -1 : 0;
+    return ms_ckpt_hex(s, 0, 1, v) || !(*v >= 0.0) ? -1 : 0;
 }
 
 /* Split line into at most max words (in place); the count, -1 when there are more. */
@@ -233,32 +230,31 @@ static int record_of(const char *k)
     return -1;
 }
 
-/* Version line and checksum; *body_end: the start of the "end" line.  0 or -1 with err. */
-static int verify(const char *text, const char *name, const char **body_end, char *err, size_t err_len)
+int ms_ckpt_verify(const char *text, const char *name, const char *magic, const char *what, int version,
+                   const char *old_hint, const char **body_end, char *err, size_t err_len)
 {
     const char *nl = strchr(text, '\n');
     const size_t l1 = nl ? (size_t)(nl - text) : strlen(text);
-    const size_t lm = strlen(MAGIC);
-    if (l1 <= lm + 1 || strncmp(text, MAGIC " ", lm + 1)) {
-        ms_text_errf(err, err_len, "%s:1: not a multisteer GA checkpoint", name);
+    const size_t lm = strlen(magic);
+    if (l1 <= lm + 1 || strncmp(text, magic, lm) || text[lm] != ' ') {
+        ms_text_errf(err, err_len, "%s:1: not a %s", name, what);
         return -1;
     }
-    char ver[16], vis[64];
+    char ver[16], vis[64], want[16];
     size_t lv = l1 - lm - 1;
     if (lv > 0 && text[lm + lv] == '\r')
         lv--;   /* a CR LF line end */
     if (lv >= sizeof ver || lv == 0) {
-        ms_text_errf(err, err_len, "%s:1: not a multisteer GA checkpoint (bad version field)", name);
+        ms_text_errf(err, err_len, "%s:1: not a %s (bad version field)", name, what);
         return -1;
     }
     memcpy(ver, text + lm + 1, lv);
     ver[lv] = '\0';
-    if (strcmp(ver, "2")) {
-        ms_text_errf(err, err_len, "%s:1: checkpoint version %s (this program reads version %d%s)", name,
-             ms_text_visible(ver, vis, sizeof vis),
-             MS_CKPT_VERSION,
-             !strcmp(ver, "1") ? "; version 1 has no checksum: resume it with the multisteer that wrote it, "
-                                 "or rerun" : "");
+    snprintf(want, sizeof want, "%d", version);
+    if (strcmp(ver, want)) {
+        ms_text_errf(err, err_len, "%s:1: %s version %s (this program reads version %d%s)", name, what,
+             ms_text_visible(ver, vis, sizeof vis), version,
+             old_hint && version > 1 && !strcmp(ver, "1") ? old_hint : "");
         return -1;
     }
     const size_t n = strlen(text);
@@ -282,7 +278,7 @@ static int verify(const char *text, const char *name, const char **body_end, cha
         ms_text_errf(err, err_len, "%s: truncated or damaged (the last line is not 'end <16 hex digits>')", name);
         return -1;
     }
-    const uint64_t h = fnv1a(FNV_START, text, (size_t)(last - text));
+    const uint64_t h = ms_ckpt_fnv1a(MS_CKPT_FNV_START, text, (size_t)(last - text));
     if (h != stored) {
         ms_text_errf(err, err_len,
              "%s: checksum mismatch (stored %016" PRIx64 ", computed %016" PRIx64 "): the file was damaged or "
@@ -292,6 +288,14 @@ static int verify(const char *text, const char *name, const char **body_end, cha
     }
     *body_end = last;
     return 0;
+}
+
+/* Version line and checksum of a GA checkpoint; *body_end: the start of the "end" line. */
+static int verify(const char *text, const char *name, const char **body_end, char *err, size_t err_len)
+{
+    return ms_ckpt_verify(text, name, MAGIC, "multisteer GA checkpoint", MS_CKPT_VERSION,
+                          "; version 1 has no checksum: resume it with the multisteer that wrote it, or rerun",
+                          body_end, err, err_len);
 }
 
 /* Iterate the body lines between the version line and the "end" line. */
@@ -385,10 +389,10 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
         case R_MUTATION_RATE: bad = nw != 2 || parse_u32(w[1], 0, MS_GA_MAX_GENES, &s->mutation_rate); break;
         case R_TOURNAMENT: bad = nw != 2 || parse_u32(w[1], 2, MS_GA_MAX_POP, &s->tournament_size); break;
         case R_SBX_ETA:
-            bad = nw != 2 || parse_hex(w[1], 0, 0, &s->sbx_eta) || !(s->sbx_eta > 0.0 && s->sbx_eta <= 1e6);
+            bad = nw != 2 || ms_ckpt_hex(w[1], 0, 0, &s->sbx_eta) || !(s->sbx_eta > 0.0 && s->sbx_eta <= 1e6);
             break;
         case R_PM_ETA:
-            bad = nw != 2 || parse_hex(w[1], 0, 0, &s->pm_eta) || !(s->pm_eta > 0.0 && s->pm_eta <= 1e6);
+            bad = nw != 2 || ms_ckpt_hex(w[1], 0, 0, &s->pm_eta) || !(s->pm_eta > 0.0 && s->pm_eta <= 1e6);
             break;
         case R_MAX_GEN: bad = nw != 2 || parse_u32(w[1], 1, 1000000u, &s->max_gen); break;
         case R_STALL_GEN: bad = nw != 2 || parse_u32(w[1], 0, 1000000u, &s->stall_gen); break;
@@ -396,7 +400,7 @@ int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, 
         case R_BEST_TARGET: {
             uint32_t use = 0;
             double v = 0.0;
-            bad = nw != 3 || parse_u32(w[1], 0, 1, &use) || parse_hex(w[2], 0, 0, &v) || fabs(v) > 1e300;
+            bad = nw != 3 || parse_u32(w[1], 0, 1, &use) || ms_ckpt_hex(w[2], 0, 0, &v) || fabs(v) > 1e300;
             if (!bad && r == R_AVG_TARGET) {
                 s->use_avg_target = use != 0;
                 s->avg_target = v;
@@ -502,7 +506,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
             bad = nw != 7;
             for (int i = 0; i < 4 && !bad; i++)
                 bad = parse_u64(w[1 + i], &ga->rng.s[i]);
-            bad = bad || parse_u32(w[5], 0, 1, &sp) || parse_hex(w[6], 0, 0, &ga->rng.spare);
+            bad = bad || parse_u32(w[5], 0, 1, &sp) || ms_ckpt_hex(w[6], 0, 0, &ga->rng.spare);
             ga->rng.have_spare = sp != 0;
             if ((ga->rng.s[0] | ga->rng.s[1] | ga->rng.s[2] | ga->rng.s[3]) == 0)
                 bad = 1;
@@ -525,7 +529,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
                 double *x = ga->genes + (size_t)slot * n;
                 for (uint32_t j = 0; j < n && !bad; j++) {
                     /* inside the bounds and on the grid: exactly what the GA itself produces */
-                    bad = parse_hex(w[4 + j], 0, 0, &x[j]) || ms_ga_snap(&ga->prob, j, x[j]) != x[j];
+                    bad = ms_ckpt_hex(w[4 + j], 0, 0, &x[j]) || ms_ga_snap(&ga->prob, j, x[j]) != x[j];
                     if (bad) {
                         ms_text_errf(err, err_len, "%s:%d: individual %u gene %u = %s is outside the problem's "
                                            "bounds [%g, %g] or off its grid",

@@ -31,6 +31,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "ms_ga.h"
 
@@ -70,6 +71,40 @@ int ms_ckpt_read_state(const char *path, ms_ga *ga, char *err, size_t err_len);
 /* The two reads on the text of a checkpoint (name used in messages). */
 int ms_ckpt_parse_header(const char *text, const char *name, ms_ckpt_header *h, char *err, size_t err_len);
 int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err, size_t err_len);
+
+/* ---- the framing, shared by every checkpoint-like state file (ms_nsga2_ckpt.h, steeropt front's
+ * front_checks.txt): first line "MAGIC VERSION", last line "end <16 hex digits>", the FNV-1a
+ * 64-bit hash of every byte before it. */
+
+#define MS_CKPT_FNV_START 1469598103934665603ull
+
+/* FNV-1a, 64 bit, over n bytes, continuing from h (MS_CKPT_FNV_START to begin). */
+uint64_t ms_ckpt_fnv1a(uint64_t h, const void *data, size_t n);
+
+/* A writer that hashes what it writes (start it as {f, MS_CKPT_FNV_START, 0}). */
+typedef struct {
+    FILE *f;
+    uint64_t hash;
+    int bad;                    /* a write failed or a line did not fit 8191 bytes */
+} ms_ckpt_writer;
+
+/* Write one formatted piece (at most 8191 bytes) and hash it. */
+void ms_ckpt_put(ms_ckpt_writer *w, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Write the "end <hash>" line; 0, or -1 when any write failed (then abort the file). */
+int ms_ckpt_put_end(ms_ckpt_writer *w);
+
+/* Check the text of a framed file before anything in it is believed: the first line is
+ * "magic version" (what names the kind in messages; old_hint is added when the file is version 1
+ * and version is higher), the text ends with a line end, its last line is "end <16 hex digits>"
+ * and the hash matches.  0 with *body_end at the start of the "end" line, or -1 with the reason
+ * (name, line) in err. */
+int ms_ckpt_verify(const char *text, const char *name, const char *magic, const char *what, int version,
+                   const char *old_hint, const char **body_end, char *err, size_t err_len);
+
+/* A C99 hex float as %a writes it ([-]0xH[.H*]p[+-]D, finite), or "-inf" when neg_inf, "inf" when
+ * pos_inf; never NaN, never decimal.  0 with *v, or -1. */
+int ms_ckpt_hex(const char *s, int neg_inf, int pos_inf, double *v);
 
 /* Value of key in the header's extra pairs, or NULL. */
 const char *ms_ckpt_extra(const ms_ckpt_header *h, const char *key);

@@ -31,37 +31,45 @@ static int kv_ok(const ms_ckpt_kv *kv)
 int ms_nsga2_ckpt_write(const char *path, const ms_nsga2 *a, const char *problem, const ms_ckpt_kv *extra,
                         uint32_t n_extra)
 {
-    int ok = a->started && problem && problem[0] && !strchr(problem, ' ') && n_extra <= MS_CKPT_MAX_EXTRA;
+    int ok = a->started && problem && problem[0] && !strchr(problem, ' ') &&
+             strlen(problem) < sizeof ((ms_ckpt_header *)0)->problem && n_extra <= MS_CKPT_MAX_EXTRA;
     for (uint32_t i = 0; ok && i < n_extra; i++)
         ok = kv_ok(&extra[i]);
     ms_atomic_file af;
     FILE *f = ms_atomic_begin(&af, path, ok);
     if (!f)
         return -1;
+    ms_ckpt_writer w = { f, MS_CKPT_FNV_START, 0 };
     const ms_ga_settings *s = &a->set;
     const uint32_t P = s->pop, n = a->base.n_genes, m = a->prob.n_obj;
-    fprintf(f, "%s %d\n", MAGIC, MS_NSGA2_CKPT_VERSION);
-    fprintf(f, "problem %s\nn_genes %" PRIu32 "\nn_obj %" PRIu32 "\n", problem, n, m);
+    ms_ckpt_put(&w, "%s %d\n", MAGIC, MS_NSGA2_CKPT_VERSION);
+    ms_ckpt_put(&w, "problem %s\nn_genes %" PRIu32 "\nn_obj %" PRIu32 "\n", problem, n, m);
     for (uint32_t i = 0; i < n_extra; i++)
-        fprintf(f, "extra %s %s\n", extra[i].key, extra[i].value);
-    fprintf(f, "pop %" PRIu32 "\nmax_gen %" PRIu32 "\nmating %s\nmutation %s\nmutation_rate %" PRIu32 "\n", P,
-            s->max_gen, ms_ga_mating_name(s->mating), ms_ga_mutation_name(s->mutation), s->mutation_rate);
-    fprintf(f, "sbx_eta %a\npm_eta %a\nseed %" PRIu64 "\n", s->sbx_eta, s->pm_eta, s->seed);
-    fprintf(f, "generation %" PRIu32 "\nevaluations %" PRIu64 "\n", a->generation, a->evaluations);
-    fprintf(f, "rng %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %d %a\n", a->rng.s[0], a->rng.s[1], a->rng.s[2],
-            a->rng.s[3], a->rng.have_spare ? 1 : 0, a->rng.spare);
+        ms_ckpt_put(&w, "extra %s %s\n", extra[i].key, extra[i].value);
+    ms_ckpt_put(&w, "pop %" PRIu32 "\nmax_gen %" PRIu32 "\nmating %s\nmutation %s\nmutation_rate %" PRIu32 "\n", P,
+                s->max_gen, ms_ga_mating_name(s->mating), ms_ga_mutation_name(s->mutation), s->mutation_rate);
+    ms_ckpt_put(&w, "sbx_eta %a\npm_eta %a\nseed %" PRIu64 "\n", s->sbx_eta, s->pm_eta, s->seed);
+    ms_ckpt_put(&w, "generation %" PRIu32 "\nevaluations %" PRIu64 "\n", a->generation, a->evaluations);
+    ms_ckpt_put(&w, "rng %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %d %a\n", a->rng.s[0], a->rng.s[1],
+                a->rng.s[2], a->rng.s[3], a->rng.have_spare ? 1 : 0, a->rng.spare);
     for (uint32_t g = 0; g <= a->generation; g++)
-        fprintf(f, "hist %" PRIu32 " %" PRIu32 " %a %" PRIu64 "\n", g, a->hist[g].front_size, a->hist[g].hypervolume,
-                a->hist[g].evaluations);
+        ms_ckpt_put(&w, "hist %" PRIu32 " %" PRIu32 " %a %" PRIu64 "\n", g, a->hist[g].front_size,
+                    a->hist[g].hypervolume, a->hist[g].evaluations);
+    char line[LINE_MAX_CHARS];
     for (uint32_t i = 0; i < P; i++) {
-        fprintf(f, "ind %" PRIu32 " %a %" PRIu32 " %a", i, a->viol[i], a->rank[i], a->crowd[i]);
-        for (uint32_t k = 0; k < m; k++)
-            fprintf(f, " %a", ms_nsga2_obj(a, i)[k]);
-        for (uint32_t k = 0; k < n; k++)
-            fprintf(f, " %a", ms_nsga2_genes(a, i)[k]);
-        fputc('\n', f);
+        size_t o = (size_t)snprintf(line, sizeof line, "ind %" PRIu32 " %a %" PRIu32 " %a", i, a->viol[i], a->rank[i],
+                                    a->crowd[i]);
+        for (uint32_t k = 0; k < m && o < sizeof line; k++)
+            o += (size_t)snprintf(line + o, sizeof line - o, " %a", ms_nsga2_obj(a, i)[k]);
+        for (uint32_t k = 0; k < n && o < sizeof line; k++)
+            o += (size_t)snprintf(line + o, sizeof line - o, " %a", ms_nsga2_genes(a, i)[k]);
+        ms_ckpt_put(&w, "%s\n", line);
     }
-    fprintf(f, "end\n");
+    if (ms_ckpt_put_end(&w)) {
+        ms_atomic_abort(&af);
+        errno = EIO;
+        return -1;
+    }
     return ms_atomic_commit(&af);
 }
 
@@ -89,14 +97,10 @@ static int parse_u32(const char *s, uint32_t *v)
     return 0;
 }
 
-/* A double as written (%a, or inf); NaN is refused. */
+/* A double as written: a hex float (%a), or "inf" (crowding distance, an infeasible objective). */
 static int parse_d(const char *s, double *v)
 {
-    if (!s || !*s)
-        return -1;
-    char *end;
-    *v = strtod(s, &end);
-    return (*end || isnan(*v)) ? -1 : 0;
+    return s ? ms_ckpt_hex(s, 0, 1, v) : -1;
 }
 
 static int split(char *line, char **w, int max)
@@ -111,26 +115,24 @@ static int split(char *line, char **w, int max)
     return n;
 }
 
-/* The file as text and its first line checked: the text (caller frees) or NULL with err. */
+/* The file as text (ms_textfile's policy), its framing and checksum checked before anything in it is
+ * read (ms_ckpt_verify), cut before the "end" line: the text (caller frees), *pos after the first
+ * line; or NULL with err. */
 static char *open_text(const char *path, const char **pos, char *err, size_t err_len)
 {
-    char *text = ms_read_text_file(path, err, err_len);
+    char vis[512];
+    ms_text_visible(path, vis, sizeof vis);
+    char *text = ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, err_len);
     if (!text)
         return NULL;
-    char line[LINE_MAX_CHARS];
-    char *w[4];
-    *pos = text;
-    if (ms_text_next_line(pos, line, sizeof line) != 1 || split(line, w, 3) != 2 || strcmp(w[0], MAGIC)) {
-        ms_text_errf(err, err_len, "%s:1: not a multisteer NSGA-II checkpoint", path);
+    const char *end;
+    if (ms_ckpt_verify(text, vis, MAGIC, "multisteer NSGA-II checkpoint", MS_NSGA2_CKPT_VERSION,
+                       "; version 1 has no checksum: rerun the study", &end, err, err_len)) {
         free(text);
         return NULL;
     }
-    if (strcmp(w[1], "1")) {
-        ms_text_errf(err, err_len, "%s:1: checkpoint version %s (this program reads version %d)", path, w[1],
-                     MS_NSGA2_CKPT_VERSION);
-        free(text);
-        return NULL;
-    }
+    text[end - text] = '\0';
+    *pos = strchr(text, '\n') + 1;
     return text;
 }
 
@@ -155,14 +157,14 @@ enum { H_PROBLEM = 1u, H_NGENES = 2u, H_NOBJ = 4u, H_POP = 8u, H_MAXGEN = 16u, H
 int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *err, size_t err_len)
 {
     memset(h, 0, sizeof *h);
-    ms_ga_settings_default(&h->set);
+    ms_ga_settings_default(&h->ga.set);
     const char *pos;
     char *text = open_text(path, &pos, err, err_len);
     if (!text)
         return -1;
     char line[LINE_MAX_CHARS];
     char *w[MAXW + 1];
-    int lineno = 1, rc = -1, have_end = 0, nw;
+    int lineno = 1, rc = -1, nw;
     unsigned have = 0;
     while ((nw = next_words(&pos, line, w, &lineno)) != 0) {
         if (nw < 0) {
@@ -172,30 +174,25 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
         const char *k = w[0];
         unsigned bit = 0;
         int bad = 0;
-        ms_ga_settings *s = &h->set;
-        if (!strcmp(k, "end")) {
-            have_end = nw == 1;
-            bad = !have_end;
-            if (!bad)
-                break;
-        } else if (!strcmp(k, "problem") && nw == 2) {
+        ms_ga_settings *s = &h->ga.set;
+        if (!strcmp(k, "problem") && nw == 2) {
             bit = H_PROBLEM;
-            bad = strlen(w[1]) >= sizeof h->problem;
-            snprintf(h->problem, sizeof h->problem, "%s", w[1]);
+            bad = strlen(w[1]) >= sizeof h->ga.problem;
+            snprintf(h->ga.problem, sizeof h->ga.problem, "%s", w[1]);
         } else if (!strcmp(k, "n_genes") && nw == 2) {
             bit = H_NGENES;
-            bad = parse_u32(w[1], &h->n_genes) || h->n_genes < 1 || h->n_genes > MS_GA_MAX_GENES;
+            bad = parse_u32(w[1], &h->ga.n_genes) || h->ga.n_genes < 1 || h->ga.n_genes > MS_GA_MAX_GENES;
         } else if (!strcmp(k, "n_obj") && nw == 2) {
             bit = H_NOBJ;
             bad = parse_u32(w[1], &h->n_obj) || h->n_obj < 1 || h->n_obj > MS_NSGA2_MAX_OBJ;
         } else if (!strcmp(k, "extra") && nw >= 3) {
-            if (h->n_extra >= MS_CKPT_MAX_EXTRA || strlen(w[1]) >= sizeof h->extra[0].key) {
+            if (h->ga.n_extra >= MS_CKPT_MAX_EXTRA || strlen(w[1]) >= sizeof h->ga.extra[0].key) {
                 bad = 1;
             } else {
-                ms_ckpt_kv *kv = &h->extra[h->n_extra++];
+                ms_ckpt_kv *kv = &h->ga.extra[h->ga.n_extra++];
                 snprintf(kv->key, sizeof kv->key, "%s", w[1]);
-                for (uint32_t i = 0; i + 1u < h->n_extra; i++)
-                    bad |= !strcmp(h->extra[i].key, kv->key); /* each key once */
+                for (uint32_t i = 0; i + 1u < h->ga.n_extra; i++)
+                    bad |= !strcmp(h->ga.extra[i].key, kv->key); /* each key once */
                 kv->value[0] = '\0';
                 for (int i = 2; i < nw && !bad; i++) {
                     const size_t l = strlen(kv->value);
@@ -229,7 +226,7 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
             bad = parse_u64(w[1], &s->seed);
         } else if (!strcmp(k, "generation") && nw == 2) {
             bit = H_GEN;
-            bad = parse_u32(w[1], &h->generation);
+            bad = parse_u32(w[1], &h->ga.generation);
         } else if (!strcmp(k, "evaluations") || !strcmp(k, "rng") || !strcmp(k, "hist") || !strcmp(k, "ind")) {
             /* state records: ms_nsga2_ckpt_read_state checks them */
         } else {
@@ -244,19 +241,15 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
             goto out;
         }
     }
-    if (!have_end) {
-        ms_text_errf(err, err_len, "%s: truncated (no 'end' record)", path);
-        goto out;
-    }
     if (have != H_ALL) {
         ms_text_errf(err, err_len, "%s: a settings record is missing", path);
         goto out;
     }
-    if (h->set.pop < 4 || h->set.pop > MS_GA_MAX_POP || h->set.pop % 2u || h->set.max_gen < 1 ||
-        h->set.max_gen > 1000000u || h->generation > h->set.max_gen || h->set.mutation_rate > h->n_genes ||
-        !(h->set.sbx_eta > 0.0) || !(h->set.pm_eta > 0.0) || isinf(h->set.sbx_eta) || isinf(h->set.pm_eta)) {
+    if (h->ga.set.pop < 4 || h->ga.set.pop > MS_GA_MAX_POP || h->ga.set.pop % 2u || h->ga.set.max_gen < 1 ||
+        h->ga.set.max_gen > 1000000u || h->ga.generation > h->ga.set.max_gen || h->ga.set.mutation_rate > h->ga.n_genes ||
+        !(h->ga.set.sbx_eta > 0.0) || !(h->ga.set.pm_eta > 0.0) || isinf(h->ga.set.sbx_eta) || isinf(h->ga.set.pm_eta)) {
         ms_text_errf(err, err_len, "%s: settings out of range (pop %u, max_gen %u, generation %u, mutation_rate %u)",
-                     path, h->set.pop, h->set.max_gen, h->generation, h->set.mutation_rate);
+                     path, h->ga.set.pop, h->ga.set.max_gen, h->ga.generation, h->ga.set.mutation_rate);
         goto out;
     }
     rc = 0;
@@ -272,9 +265,9 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
         return -1;
     const ms_ga_settings *s = &a->set;
     const uint32_t P = s->pop, n = a->base.n_genes, m = a->prob.n_obj;
-    if (h.n_genes != n || h.n_obj != m || h.set.pop != P || h.set.max_gen != s->max_gen ||
-        h.set.mating != s->mating || h.set.mutation != s->mutation || h.set.mutation_rate != s->mutation_rate ||
-        h.set.seed != s->seed || h.set.sbx_eta != s->sbx_eta || h.set.pm_eta != s->pm_eta) {
+    if (h.ga.n_genes != n || h.n_obj != m || h.ga.set.pop != P || h.ga.set.max_gen != s->max_gen ||
+        h.ga.set.mating != s->mating || h.ga.set.mutation != s->mutation || h.ga.set.mutation_rate != s->mutation_rate ||
+        h.ga.set.seed != s->seed || h.ga.set.sbx_eta != s->sbx_eta || h.ga.set.pm_eta != s->pm_eta) {
         ms_text_errf(err, err_len, "%s: the checkpoint's settings are not this run's", path);
         return -1;
     }
@@ -287,13 +280,13 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
     int lineno = 1, rc = -1, nw;
     uint32_t n_ind = 0, n_hist = 0;
     unsigned have = 0;
-    a->generation = h.generation;
+    a->generation = h.ga.generation;
     while ((nw = next_words(&pos, line, w, &lineno)) > 0) {
         const char *k = w[0];
         int bad = 0;
         if (!strcmp(k, "evaluations")) {
             bad = nw != 2 || (have & 1u) || parse_u64(w[1], &a->evaluations) ||
-                  a->evaluations != (uint64_t)P * ((uint64_t)h.generation + 1u);
+                  a->evaluations != (uint64_t)P * ((uint64_t)h.ga.generation + 1u);
             have |= 1u;
         } else if (!strcmp(k, "rng")) {
             uint32_t sp = 0;
@@ -306,7 +299,7 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
             have |= 2u;
         } else if (!strcmp(k, "hist")) {
             uint32_t g = 0;
-            bad = nw != 5 || parse_u32(w[1], &g) || g != n_hist || g > h.generation;
+            bad = nw != 5 || parse_u32(w[1], &g) || g != n_hist || g > h.ga.generation;
             if (!bad) {
                 ms_nsga2_gen_stats *st = &a->hist[g];
                 bad = parse_u32(w[2], &st->front_size) || st->front_size > P || parse_d(w[3], &st->hypervolume) ||
@@ -331,8 +324,6 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
                           (a->rank[slot] == a->rank[slot - 1] && a->crowd[slot] > a->crowd[slot - 1]);
                 n_ind++;
             }
-        } else if (!strcmp(k, "end")) {
-            break;
         }
         if (bad) {
             ms_text_errf(err, err_len, "%s:%d: bad record '%s' (wrong value, order or field count)", path, lineno, k);
@@ -343,15 +334,15 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
         ms_text_errf(err, err_len, "%s:%d: line too long", path, lineno);
         goto out;
     }
-    if (have != 3u || n_ind != P || n_hist != h.generation + 1u) {
+    if (have != 3u || n_ind != P || n_hist != h.ga.generation + 1u) {
         ms_text_errf(err, err_len, "%s: incomplete state (%u of %u individuals, %u of %u generations)", path, n_ind, P,
-                     n_hist, h.generation + 1u);
+                     n_hist, h.ga.generation + 1u);
         goto out;
     }
     {
         /* the last statistics line is what the population gives */
         uint32_t *idx = a->front;
-        if (ms_nsga2_front(a, idx) != a->hist[h.generation].front_size) {
+        if (ms_nsga2_front(a, idx) != a->hist[h.ga.generation].front_size) {
             ms_text_errf(err, err_len, "%s: the last 'hist' record does not match the population", path);
             goto out;
         }
@@ -361,12 +352,4 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
 out:
     free(text);
     return rc;
-}
-
-const char *ms_nsga2_ckpt_extra(const ms_nsga2_ckpt_header *h, const char *key)
-{
-    for (uint32_t i = 0; i < h->n_extra; i++)
-        if (!strcmp(h->extra[i].key, key))
-            return h->extra[i].value;
-    return NULL;
 }

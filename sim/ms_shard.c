@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ms_ckpt.h"
 #include "ms_textfile.h"
 
 /* A decimal 1..MS_SHARD_MAX from s up to the first non-digit; the rest in *end. */
@@ -41,14 +42,11 @@ int ms_file_fnv1a64(const char *path, uint64_t *hash, char *err, size_t errlen)
     FILE *f = fopen(path, "rb");
     if (!f)
         return ms_text_errf(err, errlen, "%s: %s", path, strerror(errno));
-    uint64_t h = 0xcbf29ce484222325u;
+    uint64_t h = MS_CKPT_FNV_START;
     unsigned char buf[4096];
     size_t n;
     while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-        for (size_t i = 0; i < n; i++) {
-            h ^= buf[i];
-            h *= 0x100000001b3u;
-        }
+        h = ms_ckpt_fnv1a(h, buf, n);
     const int bad = ferror(f);
     fclose(f);
     if (bad)

@@ -45,6 +45,7 @@
 #define FRONT_HV_REF_SLIP_DEG 6.0
 #define FRONT_MARKS_MAX 24u
 #define FRONT_CHECKS_MAGIC "multisteer-front-checks"
+#define FRONT_CHECKS_VERSION 2
 
 typedef struct {
     double b1, genes[MS_TURN_GENES];
@@ -243,7 +244,7 @@ static void study_extras(front_study *fs)
     else
         add_kv(fs, "vehicle", "%s", realpath(fs->c.vehicle_path, abs) ? abs : fs->c.vehicle_path);
     add_kv(fs, "dlc_budget", "%" PRIu64, fs->dlc_budget);
-    add_kv(fs, "margin_mm", "%a", fs->margin_mm);
+    add_kv(fs, "margin_mm", "%.17g", fs->margin_mm);
     add_kv(fs, "hv_ref", "%a,%a", fs->hv_ref[0], fs->hv_ref[1]);
     for (uint32_t i = 0; i < fs->n_marks; i++) {
         const double *g = fs->marks[i].genes;
@@ -270,42 +271,45 @@ static int restore_study(front_study *fs, const char *dir)
         fprintf(stderr, "steeropt front: %s\n", err);
         return 1;
     }
-    if (strcmp(h.problem, "front") || h.n_genes != MS_TURN_GENES || h.n_obj != 2) {
-        fprintf(stderr, "steeropt front: %s: a checkpoint of problem '%s', not of steeropt front\n", path, h.problem);
+    if (strcmp(h.ga.problem, "front") || h.ga.n_genes != MS_TURN_GENES || h.n_obj != 2) {
+        fprintf(stderr, "steeropt front: %s: a checkpoint of problem '%s', not of steeropt front\n", path, h.ga.problem);
         return USAGE_ERR;
     }
-    fs->c.set.pop = h.set.pop;
-    fs->c.set.max_gen = h.set.max_gen;
-    fs->c.set.mating = h.set.mating;
-    fs->c.set.mutation = h.set.mutation;
-    fs->c.set.mutation_rate = h.set.mutation_rate;
-    fs->c.set.sbx_eta = h.set.sbx_eta;
-    fs->c.set.pm_eta = h.set.pm_eta;
-    fs->c.set.seed = h.set.seed;
-    const char *v = ms_nsga2_ckpt_extra(&h, "vehicle");
+    fs->c.set.pop = h.ga.set.pop;
+    fs->c.set.max_gen = h.ga.set.max_gen;
+    fs->c.set.mating = h.ga.set.mating;
+    fs->c.set.mutation = h.ga.set.mutation;
+    fs->c.set.mutation_rate = h.ga.set.mutation_rate;
+    fs->c.set.sbx_eta = h.ga.set.sbx_eta;
+    fs->c.set.pm_eta = h.ga.set.pm_eta;
+    fs->c.set.seed = h.ga.set.seed;
+    const char *v = ms_ckpt_extra(&h.ga, "vehicle");
     if (!v)
         return bad_extra(dir, "vehicle", v);
     if (strcmp(v, "builtin")) {
         snprintf(fs->c.vehicle_path_buf, sizeof fs->c.vehicle_path_buf, "%s", v);
         fs->c.vehicle_path = fs->c.vehicle_path_buf;
     }
-    char *end;
-    v = ms_nsga2_ckpt_extra(&h, "dlc_budget");
-    if (!v || (fs->dlc_budget = strtoull(v, &end, 10), *end) ||
+    /* the extras typed and in the ranges the options allow */
+    if (ms_ckpt_extra_uint(&h.ga, "dlc_budget", 0, 10000000u, &fs->dlc_budget, err, sizeof err) ||
+        ms_ckpt_extra_number(&h.ga, "margin_mm", 0.0, 1000.0, &fs->margin_mm, err, sizeof err)) {
+        fprintf(stderr, "steeropt front: %s: %s\n", path, err[0] ? err : "a study setting is missing");
+        return 1;
+    }
+    if (!ms_ckpt_extra(&h.ga, "dlc_budget") || !ms_ckpt_extra(&h.ga, "margin_mm") ||
         (fs->dlc_budget && fs->dlc_budget < MS_DLC_SEARCH_MIN_BUDGET))
-        return bad_extra(dir, "dlc_budget", v);
-    v = ms_nsga2_ckpt_extra(&h, "margin_mm");
-    if (!v || (fs->margin_mm = strtod(v, &end), *end) || !(fs->margin_mm >= 0.0 && fs->margin_mm <= 1000.0))
-        return bad_extra(dir, "margin_mm", v);
-    v = ms_nsga2_ckpt_extra(&h, "hv_ref");
-    if (!v || sscanf(v, "%la,%la", &fs->hv_ref[0], &fs->hv_ref[1]) != 2 || !isfinite(fs->hv_ref[0]) ||
-        !isfinite(fs->hv_ref[1]))
+        return bad_extra(dir, "dlc_budget", ms_ckpt_extra(&h.ga, "dlc_budget"));
+    v = ms_ckpt_extra(&h.ga, "hv_ref");
+    char vr[2][64];
+    if (!v || sscanf(v, "%63[^,],%63s", vr[0], vr[1]) != 2 || ms_ckpt_hex(vr[0], 0, 0, &fs->hv_ref[0]) ||
+        ms_ckpt_hex(vr[1], 0, 0, &fs->hv_ref[1]) || !(fs->hv_ref[0] >= 1000.0 && fs->hv_ref[0] <= 100000.0) ||
+        !(fs->hv_ref[1] >= 0.01 && fs->hv_ref[1] <= 90.0))
         return bad_extra(dir, "hv_ref", v);
     fs->n_marks = 0;
     for (uint32_t i = 0; i < FRONT_MARKS_MAX; i++) {
         char key[32];
         snprintf(key, sizeof key, "sweep_%u", i + 1u);
-        if (!(v = ms_nsga2_ckpt_extra(&h, key)))
+        if (!(v = ms_ckpt_extra(&h.ga, key)))
             break;
         sweep_mark *m = &fs->marks[fs->n_marks++];
         double *g = m->genes;
@@ -505,29 +509,38 @@ static int point_dlc(const front_study *fs, uint32_t i, ms_prob_dlc *d)
     return 0;
 }
 
-/* front_checks.txt: the study it belongs to, the shard, every check done (temp + rename). */
+/* front_checks.txt: the study it belongs to, the shard, every check done (temp + rename), in the
+ * checkpoint's framing (ms_ckpt_verify: version line, "end <FNV-1a 64>" last). */
 static int checks_write(const front_study *fs, const char *dir, const ms_shard *sh)
 {
     char path[1100];
-    path_in(path, sizeof path, dir, FRONT_CHECKS_FILE);
+    if (path_in(path, sizeof path, dir, FRONT_CHECKS_FILE))
+        return -1;
     ms_atomic_file af;
     if (ms_atomic_open(&af, path))
         return -1;
-    FILE *f = af.f;
-    fprintf(f, "%s 1\nfront %016" PRIx64 "\ndlc_budget %" PRIu64 "\nmargin_mm %a\nshard %u/%u\npoints %u\n",
-            FRONT_CHECKS_MAGIC, fs->front_hash, fs->dlc_budget, fs->margin_mm, sh->index, sh->count, fs->n_front);
+    ms_ckpt_writer w = { af.f, MS_CKPT_FNV_START, 0 };
+    ms_ckpt_put(&w, "%s %d\nfront %016" PRIx64 "\ndlc_budget %" PRIu64 "\nmargin_mm %a\nshard %u/%u\npoints %u\n",
+                FRONT_CHECKS_MAGIC, FRONT_CHECKS_VERSION, fs->front_hash, fs->dlc_budget, fs->margin_mm, sh->index,
+                sh->count, fs->n_front);
+    char line[2048];
     for (uint32_t i = 0; i < fs->n_front; i++) {
         if (!fs->chk[i].done)
             continue;
         const ms_dlc_search_result *r = &fs->chk[i].r;
-        fprintf(f, "check %u %d %a %u %u %u %s %a %d %u 8", i + 1u, r->passed ? 1 : 0, r->cost_mm, r->evaluations,
-                r->ga_generations, r->ga_evaluations, ms_ga_termination_name(r->ga_term), r->ga_cost_mm,
-                r->refined ? 1 : 0, r->polish_evaluations);
-        for (unsigned k = 0; k < MS_DLC_GENES_MAX; k++)
-            fprintf(f, " %a", r->genes[k]);
-        fputc('\n', f);
+        size_t o = (size_t)snprintf(line, sizeof line, "check %u %d %a %u %u %u %s %a %d %u 8", i + 1u,
+                                    r->passed ? 1 : 0, r->cost_mm, r->evaluations, r->ga_generations,
+                                    r->ga_evaluations, ms_ga_termination_name(r->ga_term), r->ga_cost_mm,
+                                    r->refined ? 1 : 0, r->polish_evaluations);
+        for (unsigned k = 0; k < MS_DLC_GENES_MAX && o < sizeof line; k++)
+            o += (size_t)snprintf(line + o, sizeof line - o, " %a", r->genes[k]);
+        ms_ckpt_put(&w, "%s\n", line);
     }
-    fprintf(f, "end\n");
+    if (ms_ckpt_put_end(&w)) {
+        ms_atomic_abort(&af);
+        errno = EIO;
+        return -1;
+    }
     return ms_atomic_commit(&af);
 }
 
@@ -544,14 +557,7 @@ static int parse_uint(const char *s, uint32_t *v)
     return 0;
 }
 
-static int parse_hex(const char *s, double *v)
-{
-    char *end;
-    if (!s || !*s)
-        return -1;
-    *v = strtod(s, &end);
-    return (*end || !isfinite(*v)) ? -1 : 0;
-}
+static int parse_hex(const char *s, double *v) { return s ? ms_ckpt_hex(s, 0, 0, v) : -1; }
 
 /* Read dir's front_checks.txt into fs->chk (only records not already there; `owner`, when not NULL,
  * must own every record and the file must name it as its shard).  0 read, 1 absent, -1 with err. */
@@ -561,26 +567,38 @@ static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, 
     path_in(path, sizeof path, dir, FRONT_CHECKS_FILE);
     if (access(path, F_OK) != 0)
         return 1;
-    char *text = ms_read_text_file(path, err, en);
+    char *text = ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, en);
     if (!text)
         return -1;
-    const char *pos = text;
+    /* the framing and checksum before any record is believed */
+    const char *body_end;
+    if (ms_ckpt_verify(text, path, FRONT_CHECKS_MAGIC, "steeropt front checks file", FRONT_CHECKS_VERSION,
+                       "; version 1 has no checksum: check the points again (steeropt front --out NEW)", &body_end,
+                       err, en)) {
+        free(text);
+        return -1;
+    }
+    text[body_end - text] = '\0';
+    const char *pos = strchr(text, '\n') + 1;
     char line[2048];
-    int lineno = 0, rc = -1, r, have_end = 0, hdr = 0;
+    int lineno = 1, rc = -1, r, hdr = 0;
     while ((r = ms_text_next_line(&pos, line, sizeof line)) != 0) {
         lineno++;
-        char *w[24];
+        char *w[24] = { NULL };
         int nw = 0;
         char *save = NULL;
         for (char *t = strtok_r(line, " ", &save); t && nw < 24; t = strtok_r(NULL, " ", &save))
             w[nw++] = t;
-        int bad = r < 0 || nw == 0 || have_end;
+        int bad = r < 0 || nw == 0;
         uint64_t u64 = 0;
         double d = 0.0;
         char *end = NULL;
+        const int bit = bad ? 0 : !strcmp(w[0], "front") ? 1 : !strcmp(w[0], "dlc_budget") ? 2 :
+                                  !strcmp(w[0], "margin_mm") ? 4 : !strcmp(w[0], "shard") ? 8 :
+                                  !strcmp(w[0], "points") ? 16 : 0;
+        if (bit & hdr)
+            bad = 1;   /* a header record twice */
         if (bad) {
-        } else if (lineno == 1) {
-            bad = nw != 2 || strcmp(w[0], FRONT_CHECKS_MAGIC) || strcmp(w[1], "1");
         } else if (!strcmp(w[0], "front") && nw == 2) {
             bad = (u64 = strtoull(w[1], &end, 16), *end) || u64 != fs->front_hash;
             if (bad)
@@ -591,7 +609,7 @@ static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, 
             bad = (u64 = strtoull(w[1], &end, 10), *end) || u64 != fs->dlc_budget;
             hdr |= 2;
         } else if (!strcmp(w[0], "margin_mm") && nw == 2) {
-            bad = (d = strtod(w[1], &end), *end) || d != fs->margin_mm;
+            bad = parse_hex(w[1], &d) || d != fs->margin_mm;
             hdr |= 4;
         } else if (!strcmp(w[0], "shard") && nw == 2) {
             bad = ms_shard_parse(w[1], sh) || (owner && (sh->index != owner->index || sh->count != owner->count));
@@ -628,8 +646,6 @@ static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, 
                 fs->chk[k - 1u].r = res;
                 fs->chk[k - 1u].done = 1;
             }
-        } else if (!strcmp(w[0], "end") && nw == 1) {
-            have_end = 1;
         } else {
             bad = 1;
         }
@@ -639,8 +655,8 @@ static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, 
             goto out;
         }
     }
-    if (!have_end || hdr != 31) {
-        ms_text_errf(err, en, "%s: truncated (no 'end' record or a header record missing)", path);
+    if (hdr != 31) {
+        ms_text_errf(err, en, "%s: a header record is missing", path);
         goto out;
     }
     rc = 0;

@@ -16,7 +16,7 @@ key() { grep "^$2=" "$1" | head -1 | cut -d= -f2-; }
 # the printed report without the lines that measure the machine, with the output directory as D
 norm() { grep -vE '^(threads|wall_s)=' "$1" | sed "s#$2#D#g"; }
 # every file of a study directory (relative names, sorted) and its sha256
-tree() { (cd "$1" && find . -type f ! -name '*.tmp.*' | sort | xargs sha256sum); }
+tree() { (cd "$1" && find . -type f ! -name '*.tmp.*' ! -name .multisteer.lock | sort | xargs sha256sum); }
 
 for p in "$SO" "$SS"; do
   [ -x "$p" ] || { echo "FAIL front_built: $p missing (make programs)"; exit 1; }
@@ -185,6 +185,23 @@ if [ $rc -eq 130 ] && [ "$(key "$T/int1.txt" termination)" = interrupted ] && [ 
 else
   fail front_ctrl_c_in_checks_resumes_identically "exit $rc/$rc2, $done_then checked: $(head -2 "$T/int2.err") $(diff <(tree "$T/a") <(tree "$T/int") | head -3 | tr '\n' ' ')"
 fi
+
+# a damaged state file is refused before anything in it is used: a flipped byte in the checkpoint
+# or in the checks (checksum), and a version-1 checks file
+ok=1; why=
+for f in checkpoint.txt front_checks.txt; do
+  rm -rf "$T/dmg"; cp -r "$T/a" "$T/dmg"
+  # one exponent's sign in the first population/check record flipped, the checksum line kept
+  sed -i '/^\(ind 0\|check 1\) /s/p+/p-/' "$T/dmg/$f"
+  cmp -s "$T/a/$f" "$T/dmg/$f" && { ok=0; why="$why $f not damaged by the test"; continue; }
+  $SO front --resume "$T/dmg" --quiet > /dev/null 2> "$T/dmg.err"; r=$?
+  [ $r -ne 0 ] && grep -q 'checksum mismatch' "$T/dmg.err" || { ok=0; why="$why $f: exit $r $(head -1 "$T/dmg.err")"; }
+done
+rm -rf "$T/dmg"; cp -r "$T/a" "$T/dmg"
+sed -i '1s/ 2$/ 1/' "$T/dmg/front_checks.txt"
+$SO front --resume "$T/dmg" --quiet > /dev/null 2> "$T/dmg.err"; r=$?
+[ $r -ne 0 ] && grep -q 'version 1' "$T/dmg.err" || { ok=0; why="$why version 1: exit $r $(head -1 "$T/dmg.err")"; }
+[ $ok = 1 ] && pass front_damaged_state_files_refused || fail front_damaged_state_files_refused "$why"
 
 # 7. the report page: one file, no external resource, every point in the front plot and the table,
 # a turn plot per point and a lane-change plot per checked point (the browser test runs its script)

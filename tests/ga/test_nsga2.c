@@ -3,6 +3,7 @@
  * survival invariants, constraints, and bit-identical runs for any thread count. */
 #include <math.h>
 #include <stdint.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -382,10 +383,10 @@ static void test_checkpoint_resume_bit_identical(void)
     ms_nsga2_ckpt_header h;
     char err[512] = "";
     MS_CHECK_MSG(ms_nsga2_ckpt_read_header(path, &h, err, sizeof err) == 0, "%s", err);
-    MS_CHECK(!strcmp(h.problem, "toy") && h.generation == 7 && h.n_genes == NG && h.n_obj == 2);
-    MS_CHECK(h.set.pop == s.pop && h.set.max_gen == s.max_gen && h.set.seed == s.seed);
-    MS_CHECK(ms_nsga2_ckpt_extra(&h, "note") && !strcmp(ms_nsga2_ckpt_extra(&h, "note"), "two words"));
-    MS_CHECK(ms_nsga2_init(&res, &h.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK);
+    MS_CHECK(!strcmp(h.ga.problem, "toy") && h.ga.generation == 7 && h.ga.n_genes == NG && h.n_obj == 2);
+    MS_CHECK(h.ga.set.pop == s.pop && h.ga.set.max_gen == s.max_gen && h.ga.set.seed == s.seed);
+    MS_CHECK(ms_ckpt_extra(&h.ga, "note") && !strcmp(ms_ckpt_extra(&h.ga, "note"), "two words"));
+    MS_CHECK(ms_nsga2_init(&res, &h.ga.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK);
     MS_CHECK_MSG(ms_nsga2_ckpt_read_state(path, &res, err, sizeof err) == 0, "%s", err);
     while (!ms_nsga2_done(&res))
         MS_CHECK(ms_nsga2_step(&res) == MS_NSGA2_OK);
@@ -401,35 +402,58 @@ static void test_checkpoint_resume_bit_identical(void)
     MS_CHECK_MSG(full.hist[s.max_gen].hypervolume > 0.0 && full.hist[s.max_gen].front_size >= 1,
                  "final front %u points, hypervolume %g", full.hist[s.max_gen].front_size,
                  full.hist[s.max_gen].hypervolume);
-    /* damage: a gene off its grid, a population out of order, a cut file */
+    /* damage: the checksum is checked before any record (a cut file, a flipped byte, an old
+     * version), and every record after it (a gene off its grid, rewritten with a valid checksum) */
     FILE *f = fopen(path, "r");
-    static char text[65536];
+    static char text[65536], body[65536];
     const size_t len = f ? fread(text, 1, sizeof text - 1, f) : 0;
     if (f)
         fclose(f);
     text[len] = '\0';
     char *ind0 = strstr(text, "\nind 0 ");
-    MS_CHECK(ind0 != NULL);
-    struct { const char *what; int cut; } cases[2] = {{"cut", 1}, {"off-grid", 0}};
-    for (int c = 0; c < 2 && ind0; c++) {
+    char *endl = strstr(text, "\nend ");
+    MS_CHECK(ind0 != NULL && endl != NULL);
+    struct { const char *what, *want; } cases[4] = {
+        {"cut", "truncated"}, {"flipped byte", "checksum mismatch"}, {"version 1", "version 1"},
+        {"off-grid (checksum valid)", "bad record 'ind'"}};
+    for (int c = 0; c < 4 && ind0 && endl; c++) {
         f = fopen(path, "w");
-        if (cases[c].cut) {
+        if (c == 0) {
             fwrite(text, 1, (size_t)(ind0 - text) + 1u, f);
+        } else if (c == 1) {
+            fwrite(text, 1, len, f);
+            rewind(f);
+            fseek(f, (long)(ind0 - text) + 7, SEEK_SET);
+            fputc(ind0[7] == '0' ? '1' : '0', f);
         } else {
-            /* the last gene of slot 0 (R4, bounds 18..28, grid 0.1) becomes 19.25 */
-            char *eol = strchr(ind0 + 1, '\n'), *last = eol;
-            while (last > ind0 && last[-1] != ' ')
-                last--;
-            fwrite(text, 1, (size_t)(last - text), f);
-            fputs("0x1.34p+4", f);
-            fputs(eol, f);
+            /* the body changed, then its checksum recomputed: only the record checks can refuse it */
+            size_t bl = 0;
+            if (c == 2) {
+                bl = (size_t)snprintf(body, sizeof body, "multisteer-nsga2-checkpoint 1%s",
+                                      strchr(text, '\n'));
+                bl = (size_t)(strstr(body, "\nend ") - body) + 1u;
+            } else {
+                /* the last gene of slot 0 (R4, bounds 18..28, grid 0.1) becomes 19.25 */
+                char *eol = strchr(ind0 + 1, '\n'), *last = eol;
+                while (last > ind0 && last[-1] != ' ')
+                    last--;
+                bl = (size_t)(last - text);
+                memcpy(body, text, bl);
+                bl += (size_t)snprintf(body + bl, sizeof body - bl, "0x1.34p+4");
+                const size_t rest = (size_t)(endl + 1 - eol);
+                memcpy(body + bl, eol, rest);
+                bl += rest;
+            }
+            fwrite(body, 1, bl, f);
+            fprintf(f, "end %016" PRIx64 "\n", ms_ckpt_fnv1a(MS_CKPT_FNV_START, body, bl));
         }
         fclose(f);
         ms_nsga2 bad;
         err[0] = '\0';
-        const int r = ms_nsga2_init(&bad, &h.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK
+        const int r = ms_nsga2_init(&bad, &h.ga.set, &p, NULL, NULL, m3, sz) == MS_NSGA2_OK
                           ? ms_nsga2_ckpt_read_state(path, &bad, err, sizeof err) : 0;
-        MS_CHECK_MSG(r == -1 && err[0], "%s checkpoint accepted", cases[c].what);
+        MS_CHECK_MSG(r == -1 && strstr(err, cases[c].want), "%s checkpoint: '%s' (want '%s')", cases[c].what, err,
+                     cases[c].want);
     }
     remove(path);
     free(m1);
