@@ -44,11 +44,16 @@ void ms_ckpt_put(ms_ckpt_writer *w, const char *fmt, ...)
         w->bad = 1;
 }
 
-int ms_ckpt_put_end(ms_ckpt_writer *w)
+int ms_ckpt_commit(ms_ckpt_writer *w, ms_atomic_file *af)
 {
     if (fprintf(w->f, "end %016" PRIx64 "\n", w->hash) < 0)
         w->bad = 1;
-    return w->bad ? -1 : 0;
+    if (w->bad) {
+        ms_atomic_abort(af);
+        errno = EIO;
+        return -1;
+    }
+    return ms_atomic_commit(af);
 }
 
 /* A word of the format: non-empty, at most cap - 1 bytes, no blank or line end. */
@@ -113,12 +118,7 @@ int ms_ckpt_write(const char *path, const ms_ga *ga, const char *problem,
             o += (size_t)snprintf(line + o, sizeof line - o, " %a", x[k]);
         ms_ckpt_put(&w, "%s\n", line);
     }
-    if (ms_ckpt_put_end(&w)) {
-        ms_atomic_abort(&af);
-        errno = EIO;
-        return -1;
-    }
-    return ms_atomic_commit(&af);
+    return ms_ckpt_commit(&w, &af);
 }
 
 /* ---- reader --------------------------------------------------------------- */

@@ -33,6 +33,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "ms_atomic_file.h"
 #include "ms_ga.h"
 
 #define MS_CKPT_VERSION 2
@@ -91,8 +92,9 @@ typedef struct {
 /* Write one formatted piece (at most 8191 bytes) and hash it. */
 void ms_ckpt_put(ms_ckpt_writer *w, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Write the "end <hash>" line; 0, or -1 when any write failed (then abort the file). */
-int ms_ckpt_put_end(ms_ckpt_writer *w);
+/* Write the "end <hash>" line and commit af (ms_atomic_commit); 0, or -1 with errno (EIO when a
+ * write failed; af is then aborted, the old file kept). */
+int ms_ckpt_commit(ms_ckpt_writer *w, ms_atomic_file *af);
 
 /* Check the text of a framed file before anything in it is believed: the first line is
  * "magic version" (what names the kind in messages; old_hint is added when the file is version 1

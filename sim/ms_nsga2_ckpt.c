@@ -65,12 +65,7 @@ int ms_nsga2_ckpt_write(const char *path, const ms_nsga2 *a, const char *problem
             o += (size_t)snprintf(line + o, sizeof line - o, " %a", ms_nsga2_genes(a, i)[k]);
         ms_ckpt_put(&w, "%s\n", line);
     }
-    if (ms_ckpt_put_end(&w)) {
-        ms_atomic_abort(&af);
-        errno = EIO;
-        return -1;
-    }
-    return ms_atomic_commit(&af);
+    return ms_ckpt_commit(&w, &af);
 }
 
 /* ---- reading ------------------------------------------------------------------------------ */

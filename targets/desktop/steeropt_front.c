@@ -409,8 +409,15 @@ static int evolve(front_study *fs, int resumed)
             fprintf(stderr, "steeropt front: --resume %s: %s\n", fs->dir, err);
             return 1;
         }
-        if (ms_nsga2_done(a))
-            return 0; /* the front is complete; the checks go on */
+        if (ms_nsga2_done(a)) {
+            /* the front is complete; the checks go on.  Killed between the last checkpoint and the
+             * rename that marks the CSV complete: finish that rename now */
+            if (access(part, F_OK) == 0 && rename(part, csv)) {
+                fprintf(stderr, "steeropt front: --resume %s: %s: %s\n", fs->dir, csv, strerror(errno));
+                return 1;
+            }
+            return 0;
+        }
         if (csv_truncate(part, a->generation) || !(f = fopen(part, "a"))) {
             fprintf(stderr, "steeropt front: --resume %s: cannot continue %s: %s\n", fs->dir, part, strerror(errno));
             return 1;
@@ -419,6 +426,13 @@ static int evolve(front_study *fs, int resumed)
             fprintf(stderr, "resumed %s at generation %u (%" PRIu64 " turns)\n", fs->dir, a->generation,
                     a->evaluations);
     } else {
+        char why[300];
+        const char *bad = ms_atomic_check_target(part, why, sizeof why) ? part
+                          : ms_atomic_check_target(csv, why, sizeof why) ? csv : NULL;
+        if (bad) {
+            fprintf(stderr, "steeropt front: %s: %s\n", bad, why);
+            return 1;
+        }
         if (!(f = fopen(part, "w"))) {
             fprintf(stderr, "steeropt front: %s: %s\n", part, strerror(errno));
             return 1;
@@ -536,12 +550,7 @@ static int checks_write(const front_study *fs, const char *dir, const ms_shard *
             o += (size_t)snprintf(line + o, sizeof line - o, " %a", r->genes[k]);
         ms_ckpt_put(&w, "%s\n", line);
     }
-    if (ms_ckpt_put_end(&w)) {
-        ms_atomic_abort(&af);
-        errno = EIO;
-        return -1;
-    }
-    return ms_atomic_commit(&af);
+    return ms_ckpt_commit(&w, &af);
 }
 
 static int parse_uint(const char *s, uint32_t *v)

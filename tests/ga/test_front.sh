@@ -203,6 +203,25 @@ $SO front --resume "$T/dmg" --quiet > /dev/null 2> "$T/dmg.err"; r=$?
 [ $r -ne 0 ] && grep -q 'version 1' "$T/dmg.err" || { ok=0; why="$why version 1: exit $r $(head -1 "$T/dmg.err")"; }
 [ $ok = 1 ] && pass front_damaged_state_files_refused || fail front_damaged_state_files_refused "$why"
 
+# killed after the last checkpoint, before the rename that marks the CSV complete: the resume
+# finishes the rename and writes the same files
+rm -rf "$T/dmg"; cp -r "$T/a" "$T/dmg"; mv "$T/dmg/generations.csv" "$T/dmg/generations.csv.part"
+$SO front --resume "$T/dmg" --html "$T/dmg/report.html" --quiet > "$T/dmg.txt" 2> "$T/dmg.err"; r=$?
+if [ $r -eq 0 ] && [ ! -e "$T/dmg/generations.csv.part" ] && diff <(tree "$T/a") <(tree "$T/dmg") > /dev/null \
+   && diff <(norm "$T/a.txt" "$T/a") <(norm "$T/dmg.txt" "$T/dmg") > /dev/null; then
+  pass front_resume_after_kill_before_csv_rename
+else
+  fail front_resume_after_kill_before_csv_rename "exit $r: $(head -2 "$T/dmg.err") $(diff <(tree "$T/a") <(tree "$T/dmg") | head -3 | tr '\n' ' ')"
+fi
+# an output that is a symbolic link is refused before the run
+mkdir -p "$T/sl"; ln -s "$T/nothere" "$T/sl/generations.csv"
+$SO front --pop 8 --max-gen 1 --dlc-budget 0 --quiet --out "$T/sl" > /dev/null 2> "$T/sl.err"; r=$?
+if [ $r -ne 0 ] && grep -q 'symbolic link' "$T/sl.err" && [ ! -e "$T/nothere" ] && [ ! -e "$T/sl/checkpoint.txt" ]; then
+  pass front_refuses_symlink_output
+else
+  fail front_refuses_symlink_output "exit $r: $(head -1 "$T/sl.err")"
+fi
+
 # 7. the report page: one file, no external resource, every point in the front plot and the table,
 # a turn plot per point and a lane-change plot per checked point (the browser test runs its script)
 H="$T/a/report.html"
