@@ -110,25 +110,26 @@ static int split(char *line, char **w, int max)
     return n;
 }
 
-/* The file as text (ms_textfile's policy), its framing and checksum checked before anything in it is
- * read (ms_ckpt_verify), cut before the "end" line: the text (caller frees), *pos after the first
- * line; or NULL with err. */
-static char *open_text(const char *path, const char **pos, char *err, size_t err_len)
+/* The framing and checksum of text checked before anything in it is read (ms_ckpt_verify), then
+ * its body (between the version line and the "end" line) copied: the copy (caller frees), *pos at
+ * its start; or NULL with err. */
+static char *body_of(const char *text, const char *name, const char **pos, char *err, size_t err_len)
 {
-    char vis[512];
-    ms_text_visible(path, vis, sizeof vis);
-    char *text = ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, err_len);
-    if (!text)
-        return NULL;
     const char *end;
-    if (ms_ckpt_verify(text, vis, MAGIC, "multisteer NSGA-II checkpoint", MS_NSGA2_CKPT_VERSION,
-                       "; version 1 has no checksum: rerun the study", &end, err, err_len)) {
-        free(text);
+    if (ms_ckpt_verify(text, name, MAGIC, "multisteer NSGA-II checkpoint", MS_NSGA2_CKPT_VERSION,
+                       "; version 1 has no checksum: rerun the study", &end, err, err_len))
+        return NULL;
+    const char *start = strchr(text, '\n') + 1;   /* ms_ckpt_verify found the first line */
+    const size_t n = (size_t)(end - start);
+    char *body = malloc(n + 1u);
+    if (!body) {
+        ms_text_errf(err, err_len, "%s: out of memory", name);
         return NULL;
     }
-    text[end - text] = '\0';
-    *pos = strchr(text, '\n') + 1;
-    return text;
+    memcpy(body, start, n);
+    body[n] = '\0';
+    *pos = body;
+    return body;
 }
 
 /* The next non-empty line split into words: the count, 0 at the end, -1 when a line is too long. */
@@ -149,13 +150,14 @@ static int next_words(const char **pos, char *line, char **w, int *lineno)
 enum { H_PROBLEM = 1u, H_NGENES = 2u, H_NOBJ = 4u, H_POP = 8u, H_MAXGEN = 16u, H_MATING = 32u, H_MUTATION = 64u,
        H_RATE = 128u, H_SBX = 256u, H_PM = 512u, H_SEED = 1024u, H_GEN = 2048u, H_ALL = 4095u };
 
-int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *err, size_t err_len)
+int ms_nsga2_ckpt_parse_header(const char *text, const char *path, ms_nsga2_ckpt_header *h, char *err,
+                               size_t err_len)
 {
     memset(h, 0, sizeof *h);
     ms_ga_settings_default(&h->ga.set);
     const char *pos;
-    char *text = open_text(path, &pos, err, err_len);
-    if (!text)
+    char *body = body_of(text, path, &pos, err, err_len);
+    if (!body)
         return -1;
     char line[LINE_MAX_CHARS];
     char *w[MAXW + 1];
@@ -249,14 +251,14 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
     }
     rc = 0;
 out:
-    free(text);
+    free(body);
     return rc;
 }
 
-int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t err_len)
+int ms_nsga2_ckpt_parse_state(const char *text, const char *path, ms_nsga2 *a, char *err, size_t err_len)
 {
     ms_nsga2_ckpt_header h;
-    if (ms_nsga2_ckpt_read_header(path, &h, err, err_len))
+    if (ms_nsga2_ckpt_parse_header(text, path, &h, err, err_len))
         return -1;
     const ms_ga_settings *s = &a->set;
     const uint32_t P = s->pop, n = a->base.n_genes, m = a->prob.n_obj;
@@ -267,8 +269,8 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
         return -1;
     }
     const char *pos;
-    char *text = open_text(path, &pos, err, err_len);
-    if (!text)
+    char *body = body_of(text, path, &pos, err, err_len);
+    if (!body)
         return -1;
     char line[LINE_MAX_CHARS];
     char *w[MAXW + 1];
@@ -345,6 +347,37 @@ int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t er
     a->started = true;
     rc = 0;
 out:
+    free(body);
+    return rc;
+}
+
+/* The text of a checkpoint file under the input policy, its name made visible for messages. */
+static char *read_ckpt(const char *path, char *vis, size_t vis_len, char *err, size_t err_len)
+{
+    ms_text_visible(path, vis, vis_len);
+    return ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, err_len);
+}
+
+int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *err, size_t err_len)
+{
+    char vis[512];
+    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    if (!text) {
+        memset(h, 0, sizeof *h);
+        return -1;
+    }
+    const int rc = ms_nsga2_ckpt_parse_header(text, vis, h, err, err_len);
+    free(text);
+    return rc;
+}
+
+int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t err_len)
+{
+    char vis[512];
+    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    if (!text)
+        return -1;
+    const int rc = ms_nsga2_ckpt_parse_state(text, vis, a, err, err_len);
     free(text);
     return rc;
 }

@@ -49,6 +49,11 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
  * and n_obj); 0, or -1 with a message in err (a's population then undefined: do not run it). */
 int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t err_len);
 
+/* The two reads on the text of a checkpoint (name used in messages). */
+int ms_nsga2_ckpt_parse_header(const char *text, const char *name, ms_nsga2_ckpt_header *h, char *err,
+                               size_t err_len);
+int ms_nsga2_ckpt_parse_state(const char *text, const char *name, ms_nsga2 *a, char *err, size_t err_len);
+
 /* The extras: ms_ckpt_extra(&h->ga, key), ms_ckpt_extra_number, ms_ckpt_extra_uint. */
 
 #endif

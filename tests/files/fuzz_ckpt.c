@@ -32,37 +32,10 @@ static int sphere(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
     return 0;
 }
 
-/* data[1..] cut before its last "end " line (if any), ended by a line end and
- * resealed with the format's checksum, as a malloc'd string of *len bytes. */
-static char *resealed(const uint8_t *data, size_t size, size_t *len)
-{
-    const char *in = (const char *)data + 1;
-    size_t body = size - 1;
-    for (size_t i = body; i-- > 0;)
-        if (in[i] == '\n' && i + 5 <= size - 1 && !memcmp(in + i + 1, "end ", 4)) {
-            body = i + 1;
-            break;
-        }
-    char *out = malloc(body + 40);
-    if (!out)
-        return NULL;
-    if (body)
-        memcpy(out, in, body);
-    if (body > 0 && out[body - 1] != '\n')
-        out[body++] = '\n';
-    uint64_t h = 1469598103934665603ull;
-    for (size_t i = 0; i < body; i++) {
-        h ^= (unsigned char)out[i];
-        h *= 1099511628211ull;
-    }
-    *len = body + (size_t)snprintf(out + body, 39, "end %016" PRIx64 "\n", h);
-    return out;
-}
-
 int ms_fuzz_ckpt(const uint8_t *data, size_t size)
 {
     size_t n = size;
-    char *t = size > 0 && data[0] == 'R' ? resealed(data, size, &n) : fuzz_text(data, size);
+    char *t = size > 0 && data[0] == 'R' ? fuzz_resealed(data, size, &n) : fuzz_text(data, size);
     if (!t)
         return 0;
     char err[1024] = "";

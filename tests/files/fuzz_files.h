@@ -40,10 +40,46 @@ static inline void fuzz_message_ok(const char *err, size_t cap)
         REQUIRE(((unsigned char)err[i] >= 0x20 || err[i] == '\t') && err[i] != 0x7f);
 }
 
+/* For the checkpoint-style readers (ms_ckpt_verify's framing): data[1..] cut before its last
+ * "end " line (if any), ended by a line end and resealed with the format's checksum (FNV-1a 64,
+ * written here from ms_ckpt.h's rule, not with its code), so the fuzzer reaches the record checks
+ * behind the checksum.  A malloc'd string of *len bytes, or NULL. */
+static inline char *fuzz_resealed(const uint8_t *data, size_t size, size_t *len)
+{
+    const char *in = (const char *)data + 1;
+    size_t body = size - 1;
+    for (size_t i = body; i-- > 0;)
+        if (in[i] == '\n' && i + 5 <= size - 1 && !memcmp(in + i + 1, "end ", 4)) {
+            body = i + 1;
+            break;
+        }
+    char *out = malloc(body + 40);
+    if (!out)
+        return NULL;
+    if (body)
+        memcpy(out, in, body);
+    if (body > 0 && out[body - 1] != '\n')
+        out[body++] = '\n';
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 0; i < body; i++) {
+        h ^= (unsigned char)out[i];
+        h *= 1099511628211ull;
+    }
+    static const char hex[] = "0123456789abcdef";
+    memcpy(out + body, "end ", 4);
+    for (int k = 0; k < 16; k++)
+        out[body + 4 + (size_t)k] = hex[(h >> (60 - 4 * k)) & 15u];
+    out[body + 20] = '\n';
+    out[body + 21] = '\0';
+    *len = body + 21;
+    return out;
+}
+
 int ms_fuzz_veh(const uint8_t *data, size_t size);
 int ms_fuzz_tir(const uint8_t *data, size_t size);
 int ms_fuzz_cfg(const uint8_t *data, size_t size);
 int ms_fuzz_ckpt(const uint8_t *data, size_t size);
 int ms_fuzz_nodecfg(const uint8_t *data, size_t size);
+int ms_fuzz_nsga2ckpt(const uint8_t *data, size_t size);
 
 #endif

@@ -47,6 +47,7 @@ static void test_replay_tir(void) { replay("tir", ms_fuzz_tir, 4); }
 static void test_replay_cfg(void) { replay("cfg", ms_fuzz_cfg, 4); }
 static void test_replay_ckpt(void) { replay("ckpt", ms_fuzz_ckpt, 4); }
 static void test_replay_nodecfg(void) { replay("nodecfg", ms_fuzz_nodecfg, 4); }
+static void test_replay_nsga2ckpt(void) { replay("nsga2ckpt", ms_fuzz_nsga2ckpt, 4); }
 
 int main(void)
 {
@@ -55,5 +56,6 @@ int main(void)
     MS_RUN(test_replay_cfg);
     MS_RUN(test_replay_ckpt);
     MS_RUN(test_replay_nodecfg);
+    MS_RUN(test_replay_nsga2ckpt);
     return ms_test_finish();
 }
