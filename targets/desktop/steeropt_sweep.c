@@ -507,7 +507,13 @@ static int runs_settings(sweep *s, const char *hdr, const char *dir)
         return 1;
     }
     if (strcmp(veh, "builtin")) {
-        snprintf(s->c.vehicle_path_buf, sizeof s->c.vehicle_path_buf, "%s", veh);
+        const size_t len = strlen(veh);
+        if (len >= sizeof s->c.vehicle_path_buf) {
+            fprintf(stderr, "steeropt merge: %s/%s: the vehicle path is longer than %zu bytes\n", dir,
+                    SWEEP_RUNS_FILE, sizeof s->c.vehicle_path_buf - 1);
+            return 1;
+        }
+        memcpy(s->c.vehicle_path_buf, veh, len + 1);
         s->c.vehicle_path = s->c.vehicle_path_buf;
     }
     return 0;
