@@ -91,7 +91,7 @@ static void csv_generation(FILE *f, const ms_ga *ga)
 
 /* Keep the header and the complete rows of generations <= gen (a resume drops
  * what the checkpoint does not cover, and a row a kill cut short); temp + rename. */
-static int csv_truncate(const char *path, uint32_t gen)
+int csv_truncate(const char *path, uint32_t gen)
 {
     FILE *in = fopen(path, "r");
     if (!in)

@@ -18,7 +18,7 @@ README_DLC=3.033092,2.686204,3.219372,3.141237,3.105708,4.736632,3.321432,5.1895
 run help_steersim - - -- $S --help
 for c in turn dlc slc; do run help_steersim_$c - - -- $S $c --help; done
 run help_steeropt - - -- $O --help
-for c in turn dlc calibrate sweep strategies sphere; do run help_steeropt_$c - - -- $O $c --help; done
+for c in turn dlc calibrate sweep strategies front merge sphere; do run help_steeropt_$c - - -- $O $c --help; done
 run help_steerd - - -- $SD --help
 run help_steerplant - - -- $P --help
 run help_ms_dbcgen - - -- $B/ms_dbcgen --help
@@ -61,6 +61,15 @@ run steersim_dlc_auto - - -- $S dlc --params auto
 run steersim_dlc_auto_50 - - -- $S dlc --params auto --speed 50
 run steeropt_dlc_from_model - '@D/best_params.txt @D/generations.csv' -- $O dlc --start-from-model --pop 6 --max-gen 2 --polish 20 --threads 2 --quiet --out @D
 run steerplant_dlc_local_phase - - -- $P dlc --mode local --strategy phase --config tests/regress/dlc_angles.cfg
+FRONT_FILES='@D/front.csv @D/front_checks.txt @D/generations.csv @D/checkpoint.txt @D/front.svg @D/hypervolume.svg @D/front_1/best.cfg @D/report.html'
+run steeropt_front - "$FRONT_FILES" -- $O front --pop 8 --max-gen 3 --seed 2 --dlc-budget 200 --threads 2 --quiet --out @D --html @D/report.html
+run steeropt_front_no_dlc - '@D/front.csv @D/generations.csv' -- $O front --pop 10 --max-gen 6 --seed 4 --dlc-budget 0 --threads 2 --quiet --out @D
+front_merge() { # D front-options...: the study in three shards, then steeropt merge into D (its stdout)
+  local d=$1 i; shift
+  for i in 1 2 3; do $O front "$@" --shard $i/3 --out "$d/s$i" > /dev/null 2>&1 || return 1; done
+  $O merge "$d/s3" "$d/s1" "$d/s2" --out "$d/m" --threads 2 --quiet
+}
+run steeropt_merge_front - '@D/m/front.csv @D/m/front_checks.txt @D/m/front_1/best.cfg' -- front_merge @D --pop 8 --max-gen 3 --seed 2 --dlc-budget 200 --threads 2 --quiet
 run steeropt_sphere - '@D/generations.csv @D/checkpoint.txt' -- $O sphere --max-gen 40 --pop 12 --seed 7 --threads 2 --quiet --out @D
 
 # ---- the HIL plant's figures (README "HIL bench on SocketCAN"; tests/hil/hil_guest.sh
