@@ -314,7 +314,7 @@ fi
 # 80 km/h the fade, fade-low and locked strategies steer no rear axle, so their lane
 # changes are the same run; fade-high (still counter-phase) and phase (in phase) steer
 # the rear axles and change it; at 10 km/h the less rear authority, the larger the radius.
-P=3.344342,2.802952,3.716595,3.327223,3.000874,4.473661,4.272850,5.192396
+P=3.033092,2.686204,3.219372,3.141237,3.105708,4.736632,3.321432,5.189547
 $SO strategies --params $P --quiet --out "$T/st" > "$T/st.txt" 2> "$T/st.err"; rc=$?
 k() { key "$T/st.txt" "$1"; }
 gt() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a > b)}'; }
