@@ -226,8 +226,12 @@ def main():
               d2["core_hz"] == 16_000_000 and d2["apb1_hz"] == 16_000_000,
               "clock status %d, core %d Hz, APB1 %d Hz (QEMU has no crystal: expected the HSE "
               "timeout and 16 MHz)" % (d2["clock_status"], d2["core_hz"], d2["apb1_hz"]))
-        check("degraded_reported", d2["ecu_fault_periods"] == d2["periods"],
-              "MS_FLT_ECU in %d of %d periods (on the HSI: every one)"
+        # The image is halted at an arbitrary instruction: inside a period,
+        # ecu_fault_periods is already counted and periods not yet (ecu_main.c
+        # counts the fault first), so the period in progress may show as +1.
+        check("degraded_reported",
+              d2["periods"] <= d2["ecu_fault_periods"] <= d2["periods"] + 1,
+              "MS_FLT_ECU in %d of %d periods (on the HSI: every one, +1 for the period in progress)"
               % (d2["ecu_fault_periods"], d2["periods"]))
         check("watchdog_configured", d2["wdg_configured"] == 1, "wdg_configured %d" % d2["wdg_configured"])
         check("can_init_failure_reported",
