@@ -591,8 +591,7 @@ int ms_ckpt_parse_state(const char *text, const char *name, ms_ga *ga, char *err
     return 0;
 }
 
-/* The text of a checkpoint file under the input policy; NULL with err. */
-static char *read_ckpt(const char *path, char *vis, size_t vis_len, char *err, size_t err_len)
+char *ms_ckpt_read_text(const char *path, char *vis, size_t vis_len, char *err, size_t err_len)
 {
     ms_text_visible(path, vis, vis_len);
     return ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, err_len);
@@ -601,7 +600,7 @@ static char *read_ckpt(const char *path, char *vis, size_t vis_len, char *err, s
 int ms_ckpt_read_header(const char *path, ms_ckpt_header *h, char *err, size_t err_len)
 {
     char vis[512];
-    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    char *text = ms_ckpt_read_text(path, vis, sizeof vis, err, err_len);
     if (!text) {
         memset(h, 0, sizeof *h);
         return -1;
@@ -614,7 +613,7 @@ int ms_ckpt_read_header(const char *path, ms_ckpt_header *h, char *err, size_t e
 int ms_ckpt_read_state(const char *path, ms_ga *ga, char *err, size_t err_len)
 {
     char vis[512];
-    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    char *text = ms_ckpt_read_text(path, vis, sizeof vis, err, err_len);
     if (!text)
         return -1;
     const int rc = ms_ckpt_parse_state(text, vis, ga, err, err_len);

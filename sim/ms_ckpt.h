@@ -104,6 +104,10 @@ int ms_ckpt_commit(ms_ckpt_writer *w, ms_atomic_file *af);
 int ms_ckpt_verify(const char *text, const char *name, const char *magic, const char *what, int version,
                    const char *old_hint, const char **body_end, char *err, size_t err_len);
 
+/* The text of a checkpoint-sized file (at most MS_CKPT_MAX_BYTES) read under the input policy,
+ * its path made visible into vis for messages; a malloc'd string, or NULL with err. */
+char *ms_ckpt_read_text(const char *path, char *vis, size_t vis_len, char *err, size_t err_len);
+
 /* A C99 hex float as %a writes it ([-]0xH[.H*]p[+-]D, finite), or "-inf" when neg_inf, "inf" when
  * pos_inf; never NaN, never decimal.  0 with *v, or -1. */
 int ms_ckpt_hex(const char *s, int neg_inf, int pos_inf, double *v);

@@ -351,17 +351,10 @@ out:
     return rc;
 }
 
-/* The text of a checkpoint file under the input policy, its name made visible for messages. */
-static char *read_ckpt(const char *path, char *vis, size_t vis_len, char *err, size_t err_len)
-{
-    ms_text_visible(path, vis, vis_len);
-    return ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, err_len);
-}
-
 int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *err, size_t err_len)
 {
     char vis[512];
-    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    char *text = ms_ckpt_read_text(path, vis, sizeof vis, err, err_len);
     if (!text) {
         memset(h, 0, sizeof *h);
         return -1;
@@ -374,7 +367,7 @@ int ms_nsga2_ckpt_read_header(const char *path, ms_nsga2_ckpt_header *h, char *e
 int ms_nsga2_ckpt_read_state(const char *path, ms_nsga2 *a, char *err, size_t err_len)
 {
     char vis[512];
-    char *text = read_ckpt(path, vis, sizeof vis, err, err_len);
+    char *text = ms_ckpt_read_text(path, vis, sizeof vis, err, err_len);
     if (!text)
         return -1;
     const int rc = ms_nsga2_ckpt_parse_state(text, vis, a, err, err_len);
