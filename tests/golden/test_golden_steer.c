@@ -14,6 +14,7 @@
 
 #include "golden_steer.h"
 #include "ms_test.h"
+#include "ms_test_ref.h"
 
 #define DEFAULT_FILE "tests/golden/steer_golden.txt"
 
@@ -99,17 +100,10 @@ static void test_golden_matches_committed(void)
     }
     text_t t = generate();
     if (t.len != flen || memcmp(t.buf, f, flen) != 0) {
-        /* Name the first differing line. */
-        size_t i = 0, line = 1;
-        while (i < flen && i < t.len && f[i] == t.buf[i]) {
-            if (f[i] == '\n')
-                line++;
-            i++;
-        }
         ms_test_failf(__FILE__, __LINE__,
                       "%s differs from the generated vectors at line %zu (sizes %zu vs %zu); if the change "
                       "is intended, rerun with --write and commit the file",
-                      g_file, line, flen, t.len);
+                      g_file, ms_test_ref_diff_line(f, flen, t.buf, t.len), flen, t.len);
     }
     free(t.buf);
     free(f);
@@ -122,17 +116,8 @@ static int write_golden(void)
         fprintf(stderr, "test_golden_steer: out of memory\n");
         return 1;
     }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", g_file);
-    FILE *f = fopen(tmp, "wb");
-    if (!f || fwrite(t.buf, 1, t.len, f) != t.len || fclose(f) != 0) {
-        fprintf(stderr, "test_golden_steer: cannot write %s\n", tmp);
+    if (ms_test_ref_write("test_golden_steer", g_file, t.buf, t.len) != 0)
         return 1;
-    }
-    if (rename(tmp, g_file) != 0) {
-        fprintf(stderr, "test_golden_steer: cannot rename %s to %s\n", tmp, g_file);
-        return 1;
-    }
     printf("golden_file=%s\ngolden_bytes=%zu\n", g_file, t.len);
     free(t.buf);
     return 0;
@@ -141,22 +126,9 @@ static int write_golden(void)
 int main(int argc, char **argv)
 {
     int write = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--write") == 0) {
-            write = 1;
-        } else if (strcmp(argv[i], "--file") == 0 && i + 1 < argc) {
-            g_file = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: %s [--write] [--file PATH]\n"
-                   "  compare the steering core's golden vectors with PATH (default %s);\n"
-                   "  --write regenerates PATH (temp file + rename) after an intended change.\n",
-                   argv[0], DEFAULT_FILE);
-            return 0;
-        } else {
-            fprintf(stderr, "%s: unknown argument '%s' (allowed: --write, --file PATH, --help)\n", argv[0], argv[i]);
-            return 2;
-        }
-    }
+    const int rc = ms_test_ref_args(argc, argv, "the steering core's golden vectors", DEFAULT_FILE, &write, &g_file);
+    if (rc >= 0)
+        return rc;
     if (write)
         return write_golden();
     MS_RUN(test_golden_deterministic);

@@ -18,6 +18,7 @@
 
 #include "ms_test.h"
 #include "ms_test_files.h"
+#include "ms_test_ref.h"
 #include "ms_test_rigid.h"
 #include "ms_turn.h"
 #include "ms_vehicle.h"
@@ -179,14 +180,8 @@ static void test_rigid_model_unchanged(void)
     text_t t = generate();
     size_t flen = strlen(f);
     if (t.oom || t.len != flen || memcmp(t.buf, f, flen) != 0) {
-        size_t i = 0, line = 1;
-        while (i < flen && i < t.len && f[i] == t.buf[i]) {
-            if (f[i] == '\n')
-                line++;
-            i++;
-        }
         ms_test_failf(__FILE__, __LINE__, "%s differs from the model at line %zu (sizes %zu vs %zu)", g_file,
-                      line, flen, t.len);
+                      ms_test_ref_diff_line(f, flen, t.buf, t.len), flen, t.len);
     }
     free(t.buf);
     free(f);
@@ -199,13 +194,8 @@ static int write_ref(void)
         fprintf(stderr, "test_rigid_regress: out of memory\n");
         return 1;
     }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", g_file);
-    FILE *f = fopen(tmp, "wb");
-    if (!f || fwrite(t.buf, 1, t.len, f) != t.len || fclose(f) != 0 || rename(tmp, g_file) != 0) {
-        fprintf(stderr, "test_rigid_regress: cannot write %s\n", g_file);
+    if (ms_test_ref_write("test_rigid_regress", g_file, t.buf, t.len) != 0)
         return 1;
-    }
     printf("ref_file=%s\nref_bytes=%zu\n", g_file, t.len);
     free(t.buf);
     return 0;
@@ -214,22 +204,9 @@ static int write_ref(void)
 int main(int argc, char **argv)
 {
     int write = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--write") == 0) {
-            write = 1;
-        } else if (strcmp(argv[i], "--file") == 0 && i + 1 < argc) {
-            g_file = argv[++i];
-        } else if (strcmp(argv[i], "--help") == 0) {
-            printf("usage: %s [--write] [--file PATH]\n"
-                   "  compare the rigid nonlinear model with PATH (default %s);\n"
-                   "  --write regenerates PATH after an intended change.\n",
-                   argv[0], DEFAULT_FILE);
-            return 0;
-        } else {
-            fprintf(stderr, "%s: unknown argument '%s' (allowed: --write, --file PATH, --help)\n", argv[0], argv[i]);
-            return 2;
-        }
-    }
+    const int rc = ms_test_ref_args(argc, argv, "the rigid nonlinear model", DEFAULT_FILE, &write, &g_file);
+    if (rc >= 0)
+        return rc;
     if (write)
         return write_ref();
     MS_RUN(test_rigid_model_unchanged);
