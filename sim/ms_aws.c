@@ -9,22 +9,34 @@
 #include "ms_nodecfg.h"
 #include "ms_textfile.h"
 
+/* Only the aws_* fields of a preset's parameter set are used. */
 typedef struct {
     const char *name;
-    ms_aws_strategy kind;
-    int32_t fade_start_kmh_milli, fade_end_kmh_milli, hyst_kmh_milli;
-    int32_t inphase_start_kmh_milli, inphase_end_kmh_milli;
-    int32_t gain_micro;
+    const ms_steer_params *set;
 } preset;
 
-/* fade, phase and locked are the core's parameter sets (ms_steer.c); the
- * table repeats their numbers and tests/can/test_strategy_bus.c keeps them equal. */
+/* The fade at other speeds: below the lane change's 80 km/h (fade-low) and reaching into it
+ * (fade-high); docs/steering.md gives the reasons. */
+static const ms_steer_params fade_low = {
+    .aws_strategy = MS_AWS_FADE,
+    .aws_fade_start_mps = MS_Q16_KMH_MILLI(5000),
+    .aws_fade_end_mps = MS_Q16_KMH_MILLI(15000),
+    .aws_hysteresis_mps = MS_Q16_KMH_MILLI(2000),
+};
+static const ms_steer_params fade_high = {
+    .aws_strategy = MS_AWS_FADE,
+    .aws_fade_start_mps = MS_Q16_KMH_MILLI(60000),
+    .aws_fade_end_mps = MS_Q16_KMH_MILLI(100000),
+    .aws_hysteresis_mps = MS_Q16_KMH_MILLI(3000),
+};
+
+/* fade, phase and locked are the core's own parameter sets (ms_steer.c). */
 static const preset presets[] = {
-    { "fade", MS_AWS_FADE, 20000, 40000, 3000, 0, 0, 0 },
-    { "fade-low", MS_AWS_FADE, 5000, 15000, 2000, 0, 0, 0 },
-    { "fade-high", MS_AWS_FADE, 60000, 100000, 3000, 0, 0, 0 },
-    { "phase", MS_AWS_PHASE, 20000, 40000, 3000, 40000, 60000, 250000 },
-    { "locked", MS_AWS_LOCKED, 20000, 40000, 3000, 0, 0, 0 },
+    { "fade", &ms_steer_params_default },
+    { "fade-low", &fade_low },
+    { "fade-high", &fade_high },
+    { "phase", &ms_steer_params_phase },
+    { "locked", &ms_steer_params_locked },
 };
 #define N_PRESETS (sizeof presets / sizeof presets[0])
 
@@ -36,13 +48,14 @@ static ms_q29_t gain_q29(int32_t micro)
 
 static void apply_preset(const preset *p, ms_steer_params *par)
 {
-    par->aws_strategy = p->kind;
-    par->aws_fade_start_mps = MS_Q16_KMH_MILLI(p->fade_start_kmh_milli);
-    par->aws_fade_end_mps = MS_Q16_KMH_MILLI(p->fade_end_kmh_milli);
-    par->aws_hysteresis_mps = MS_Q16_KMH_MILLI(p->hyst_kmh_milli);
-    par->aws_inphase_start_mps = MS_Q16_KMH_MILLI(p->inphase_start_kmh_milli);
-    par->aws_inphase_end_mps = MS_Q16_KMH_MILLI(p->inphase_end_kmh_milli);
-    par->aws_inphase_gain = gain_q29(p->gain_micro);
+    const ms_steer_params *q = p->set;
+    par->aws_strategy = q->aws_strategy;
+    par->aws_fade_start_mps = q->aws_fade_start_mps;
+    par->aws_fade_end_mps = q->aws_fade_end_mps;
+    par->aws_hysteresis_mps = q->aws_hysteresis_mps;
+    par->aws_inphase_start_mps = q->aws_inphase_start_mps;
+    par->aws_inphase_end_mps = q->aws_inphase_end_mps;
+    par->aws_inphase_gain = q->aws_inphase_gain;
 }
 
 static const preset *find_preset(const char *name)
