@@ -6,6 +6,7 @@ TESTS += $(BUILD)/tests/test_ga
 $(BUILD)/tests/test_ga: $(call obj,tests/ga/test_ga.c) $(GA_CORE_OBJS)
 	$(LINK)
 SIM_SRCS += sim/ms_cfgfile.c sim/ms_prob_turn.c sim/ms_prob_dlc.c sim/ms_prob_calib.c sim/ms_prob_front.c sim/ms_dlc_search.c sim/ms_shard.c
+SIM_SRCS += sim/ms_prob_axles.c
 
 # The problems need the maneuvers: linked against the libraries.
 TESTS += $(BUILD)/tests/test_ga_problems

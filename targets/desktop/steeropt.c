@@ -6,6 +6,7 @@
  *   steeropt sweep --b1 LIST [GA flags] [--shard I/N]
  *   steeropt strategies [--strategies LIST] [GA flags]
  *   steeropt front [NSGA-II flags] [--dlc-budget N] [--html FILE] [--shard I/N]
+ *   steeropt axles [--angles L1,..,R4 | --config original|FILE] [GA flags] [--dlc-budget N] [--sens-points N]
  *   steeropt merge DIR1 .. DIRn --out DIR     (the shards of one front or sweep study)
  *   steeropt sphere [GA flags] [--eval-delay-us N]   (synthetic problem: tests, engine bench)
  *
@@ -29,6 +30,7 @@ static void usage(FILE *f)
                "  sweep      one turning optimisation per bias b1: trade-off + lane-change test\n"
                "  strategies compare the rear-axle steering strategies on the lane change and the turn\n"
                "  front      the whole radius/slip trade-off front (NSGA-II), every point in the lane change\n"
+               "  axles      optimise the axle positions (and angles) for the turn; lane change, sensitivities\n"
                "  merge      join the shards of a front or sweep study (--shard I/N) into the one-run result\n"
                "  sphere     synthetic problem (tests, engine benchmark)\n"
                "run 'steeropt COMMAND --help' for the options of a command\n");
@@ -39,7 +41,7 @@ int main(int argc, char **argv)
     static const ms_cli_command cmds[] = {
         { "turn", cmd_turn }, { "dlc", cmd_dlc }, { "calibrate", cmd_calibrate },
         { "sweep", cmd_sweep }, { "strategies", cmd_strategies }, { "sphere", cmd_sphere },
-        { "front", cmd_front }, { "merge", cmd_merge },
+        { "front", cmd_front }, { "merge", cmd_merge }, { "axles", cmd_axles },
     };
     return ms_cli_dispatch("steeropt", argc, argv, cmds, ARRAY_LEN(cmds), usage);
 }

@@ -4,7 +4,7 @@
  * fitness plot) and the vehicle of the run.
  *
  * One file per subcommand (steeropt_turn.c, steeropt_dlc.c,
- * steeropt_calibrate.c, steeropt_sweep.c, steeropt_strategies.c, steeropt_sphere.c), steeropt.c
+ * steeropt_calibrate.c, steeropt_sweep.c, steeropt_strategies.c, steeropt_sphere.c, steeropt_axles.c), steeropt.c
  * dispatches; docs/DEVELOPING.md ("How to add a study") walks through a new one.
  */
 #ifndef STEEROPT_H
@@ -167,5 +167,6 @@ int cmd_strategies(int argc, char **argv);
 int cmd_sphere(int argc, char **argv);
 int cmd_front(int argc, char **argv);
 int cmd_merge(int argc, char **argv);
+int cmd_axles(int argc, char **argv);
 
 #endif
