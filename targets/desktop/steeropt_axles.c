@@ -360,7 +360,6 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
         fprintf(stderr, "steeropt: %s\n", rc ? "a lane-change search failed" : "interrupted");
         return -1;
     }
-    printf("angles=%s\n", s->angles_fixed ? "fixed" : "optimised");
     const int32_t *m = s->opt_mdeg;
     printf("angles_deg=%g,%g,%g,%g,%g,%g,%g,%g\n", m[0] / 1000.0, m[1] / 1000.0, m[2] / 1000.0, m[3] / 1000.0,
            m[4] / 1000.0, m[5] / 1000.0, m[6] / 1000.0, m[7] / 1000.0);
@@ -378,15 +377,13 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
         ref_inside &= s->ref_pos[k] >= lo - 1e-9 && s->ref_pos[k] <= hi + 1e-9;
     }
     printf("ref_inside_bounds=%d\n", ref_inside);
-    printf("dlc_budget=%" PRIu64 "\ndlc_margin_mm=%.1f\n", s->dlc_budget, s->margin_mm);
     print_layout("opt_", &s->opt, s->dlc_budget ? &s->s_opt : NULL);
     print_layout("ref_", &s->ref, s->dlc_budget ? &s->s_ref : NULL);
     printf("change_radius_mm=%.3f\nchange_max_slip_deg=%.4f\nchange_J=%.6f\n", v_radius(&s->opt) - v_radius(&s->ref),
            v_slip(&s->opt) - v_slip(&s->ref), s->opt.j - s->ref.j);
     if (s->dlc_budget)
         printf("change_min_clearance_mm=%.1f\n", search_clearance(&s->s_opt, &s->opt) - search_clearance(&s->s_ref, &s->ref));
-    printf("sens_points=%u\nfd_step_mm=%.1f\nsens_lane_function=%s\n", s->sens_points, s->fd_step_mm,
-           s->s_opt.ok ? "the optimum's tuned function, held" : "none (--dlc-budget 0)");
+    printf("sens_lane_function=%s\n", s->s_opt.ok ? "the optimum's tuned function, held" : "none (--dlc-budget 0)");
     for (unsigned k = 0; k < MS_AXLES_N; k++) {
         printf("x%u_range_m=%.3f,%.3f\n", k + 1u, s->sens_lo[k], s->sens_hi[k]);
         for (unsigned j = 0; j < s->sens_points; j++) {
