@@ -20,3 +20,8 @@ BENCHES += tests/ga/bench_ga.sh
 TESTS += $(BUILD)/tests/test_nsga2
 $(BUILD)/tests/test_nsga2: $(call obj,tests/ga/test_nsga2.c sim/ms_nsga2.c sim/ms_nsga2_ckpt.c) $(GA_CORE_OBJS)
 	$(LINK)
+
+# The axle-position problem (bounds, repair, the reference layout, what follows a layout).
+TESTS += $(BUILD)/tests/test_prob_axles
+$(BUILD)/tests/test_prob_axles: $(call obj,tests/ga/test_prob_axles.c) $(LIBSIM) $(LIBCORE)
+	$(LINK)
