@@ -385,7 +385,8 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
         printf("change_min_clearance_mm=%.1f\n", search_clearance(&s->s_opt, &s->opt) - search_clearance(&s->s_ref, &s->ref));
     printf("sens_lane_function=%s\n", s->s_opt.ok ? "the optimum's tuned function, held" : "none (--dlc-budget 0)");
     for (unsigned k = 0; k < MS_AXLES_N; k++) {
-        printf("x%u_range_m=%.3f,%.3f\n", k + 1u, s->sens_lo[k], s->sens_hi[k]);
+        printf("x%u_range_m=%.3f,%.3f\nx%u_range_width_mm=%.0f\n", k + 1u, s->sens_lo[k], s->sens_hi[k], k + 1u,
+               (s->sens_hi[k] - s->sens_lo[k]) * 1000.0);
         for (unsigned j = 0; j < s->sens_points; j++) {
             const layout_fig *f = &s->sens[k][j];
             printf("x%u_p%u=dx_m %.4f x_m %.4f radius_mm %.3f max_slip_deg %.4f J %.6f min_clearance_mm %.1f "
@@ -486,6 +487,7 @@ static const char axles_help[] =
     "                       finds within the budget)\n"
     "  --sens-points N      points per axle across its range, 2..41 (default 5, with the optimum)\n"
     "  --fd-step MM         finite-difference step of the slopes, 1..500 mm (default 10)\n"
+    "No J target by default (--best-target / --avg-target set one): the run ends at --max-gen or the stall.\n"
     "Files in --out DIR (default build/steeropt-axles): axles.csv, axles.svg and the harness's files.\n";
 
 static int resume_settings(axles_run *s, const ms_ckpt_header *h)
@@ -536,6 +538,10 @@ int cmd_axles(int argc, char **argv)
     axles_run *s = &g_ax;
     memset(s, 0, sizeof *s);
     common_defaults(&s->c);
+    /* no J target: a layout study runs to its generation limit or the stall (J = 0 is the thesis's
+     * "7000 mm and 3 deg" mark, not an end for a design search); --best-target / --avg-target set them */
+    s->c.set.use_best_target = false;
+    s->c.set.use_avg_target = false;
     s->b1 = 0.5;
     s->bo = (ms_axles_bounds){MS_AXLES_DEFAULT_OVERHANG_M, MS_AXLES_DEFAULT_OVERHANG_M, MS_AXLES_DEFAULT_WHEEL_GAP_M};
     s->dlc_budget = AX_DEFAULT_BUDGET;
