@@ -13,7 +13,7 @@ TESTS += $(BUILD)/tests/test_ga_problems
 $(BUILD)/tests/test_ga_problems: $(call obj,tests/ga/test_ga_problems.c) $(LIBSIM) $(LIBCORE)
 	$(LINK)
 
-TEST_SCRIPTS += tests/ga/test_steeropt.sh tests/ga/test_kill_resume.sh tests/ga/test_front.sh tests/ga/test_front_html.sh
+TEST_SCRIPTS += tests/ga/test_steeropt.sh tests/ga/test_steeropt_axles.sh tests/ga/test_kill_resume.sh tests/ga/test_front.sh tests/ga/test_front_html.sh
 BENCHES += tests/ga/bench_ga.sh
 
 # NSGA-II on its own (ZDT1/ZDT2, hand-checked sets, thread counts).

@@ -50,11 +50,11 @@ int ms_prob_axles_init(ms_prob_axles *x, const ms_vehicle_params *vp, const ms_t
     const int64_t n1 = MS_AXLES_N - 1;
     if (x->front_mm < 1 || x->rear_mm > -1 || x->front_mm - x->rear_mm < n1 * x->spacing_mm) {
         snprintf(err, errlen,
-                 "wheel_gap_m = %g: the 4 axles need %.3f m (3 spacings of %.3f m = tire diameter %.3f m + gap) but "
+                 "wheel_gap_m = %g, overhang_front_m = %g, overhang_rear_m = %g: the 4 axles need %.3f m (3 spacings of %.3f m = tire diameter %.3f m + gap) but "
                  "the hull leaves the wheel centres %.3f m ahead of the CoG (body_front_m %g - overhang_front_m %g - "
                  "tire radius %g) to %.3f m behind it (body_rear_m %g - overhang_rear_m %g - tire radius %g); allowed: "
                  "a spacing that fits, with the CoG between the first and the last axle",
-                 bo->wheel_gap_m, 3.0 * s, s, 2.0 * r, front, (double)vp->body_front_m, bo->overhang_front_m, r,
+                 bo->wheel_gap_m, bo->overhang_front_m, bo->overhang_rear_m, 3.0 * s, s, 2.0 * r, front, (double)vp->body_front_m, bo->overhang_front_m, r,
                  rear, (double)vp->body_rear_m, bo->overhang_rear_m, r);
         return -1;
     }

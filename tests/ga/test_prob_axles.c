@@ -81,7 +81,7 @@ static void test_axles_bounds_from_hull_and_tire(void)
     ms_axles_bounds wide = dflt;
     wide.wheel_gap_m = 1.0; /* 3 x 2.26 m = 6.78 m > 5.74 m */
     MS_CHECK(ms_prob_axles_init(&x, &ms_vehicle_ref8x8, &o, 0.5, NULL, &wide, err, sizeof err) != 0 &&
-             strstr(err, "wheel_gap_m = 1") && strstr(err, "6.780 m") && strstr(err, "2.870 m"));
+             strstr(err, "wheel_gap_m = 1,") && strstr(err, "6.780 m") && strstr(err, "2.870 m"));
     ms_vehicle_params v3 = ms_vehicle_ref8x8;
     v3.n_axles = 3;
     MS_CHECK(ms_prob_axles_init(&x, &v3, &o, 0.5, NULL, &dflt, err, sizeof err) != 0 && strstr(err, "n_axles = 3") &&
