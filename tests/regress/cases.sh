@@ -18,7 +18,7 @@ README_DLC=3.033092,2.686204,3.219372,3.141237,3.105708,4.736632,3.321432,5.1895
 run help_steersim - - -- $S --help
 for c in turn dlc slc; do run help_steersim_$c - - -- $S $c --help; done
 run help_steeropt - - -- $O --help
-for c in turn dlc calibrate sweep strategies front merge sphere; do run help_steeropt_$c - - -- $O $c --help; done
+for c in turn dlc calibrate sweep strategies front merge sphere axles; do run help_steeropt_$c - - -- $O $c --help; done
 run help_steerd - - -- $SD --help
 run help_steerplant - - -- $P --help
 run help_ms_dbcgen - - -- $B/ms_dbcgen --help
@@ -61,6 +61,7 @@ run steersim_dlc_auto - - -- $S dlc --params auto
 run steersim_dlc_auto_50 - - -- $S dlc --params auto --speed 50
 run steeropt_dlc_from_model - '@D/best_params.txt @D/generations.csv' -- $O dlc --start-from-model --pop 6 --max-gen 2 --polish 20 --threads 2 --quiet --out @D
 run steerplant_dlc_local_phase - - -- $P dlc --mode local --strategy phase --config tests/regress/dlc_angles.cfg
+run steeropt_axles - '@D/axles.csv @D/axles.svg @D/checkpoint.txt @D/generations.csv' -- $O axles --pop 6 --max-gen 2 --seed 2 --dlc-budget 200 --sens-points 3 --threads 2 --quiet --out @D
 FRONT_FILES='@D/front.csv @D/front_checks.txt @D/generations.csv @D/checkpoint.txt @D/front.svg @D/hypervolume.svg @D/front_1/best.cfg @D/report.html'
 run steeropt_front - "$FRONT_FILES" -- $O front --pop 8 --max-gen 3 --seed 2 --dlc-budget 200 --threads 2 --quiet --out @D --html @D/report.html
 run steeropt_front_no_dlc - '@D/front.csv @D/generations.csv' -- $O front --pop 10 --max-gen 6 --seed 4 --dlc-budget 0 --threads 2 --quiet --out @D
