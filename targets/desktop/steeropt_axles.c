@@ -139,16 +139,12 @@ static double sens_x(const axles_run *s, unsigned k, unsigned i)
     return round((lo + (hi - lo) * i / (n - 1)) * 1000.0) / 1000.0;
 }
 
-/* The finite-difference points of axle k: x0 - h and x0 + h, each kept inside the range. */
+/* The finite-difference points of axle k: x0 - h and x0 + h, each clamped to the axle's range (a
+ * one-sided or shorter difference at a bound; no slope only when the range is a single point). */
 static double fd_x(const axles_run *s, unsigned k, unsigned side)
 {
     const double h = s->fd_step_mm / 1000.0, x0 = s->opt.pos[k];
-    double xs = side ? x0 + h : x0 - h;
-    if (xs > s->sens_hi[k])
-        xs = x0;
-    if (xs < s->sens_lo[k])
-        xs = x0;
-    return xs;
+    return side ? fmin(x0 + h, s->sens_hi[k]) : fmax(x0 - h, s->sens_lo[k]);
 }
 
 /* Work items: 0, 1 = the two searches; then the sensitivity and the finite-difference points. */
@@ -228,6 +224,7 @@ static void print_layout(const char *prefix, const layout_fig *f, const layout_s
            ls->r.evaluations, prefix, ls->r.refined ? 1 : 0);
     printf("%sdlc_params=%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", prefix, a[0], a[1], a[2], a[3], a[4], a[5], a[6],
            a[7]);
+    printf("%sdlc_status=%s\n", prefix, f->dlc_ok ? "ok" : ms_dlc_status_name(f->dlc.status));
     printf("%sdlc_passed=%d\n%sdlc_cost_mm=%.3f\n%smin_clearance_mm=%.1f\n%slift_off=%d\n%smax_lat_acc_g=%.4f\n",
            prefix, f->dlc_ok && f->dlc.passed, prefix, f->dlc.cost_mm, prefix, search_clearance(ls, f), prefix,
            f->dlc.lift_off, prefix, f->dlc.max_lat_acc_g);
