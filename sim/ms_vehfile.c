@@ -64,7 +64,12 @@ static const veh_range veh_ranges[] = {
     {"kingpin_inclination_deg", 0.0, 10.0}, {"caster_deg", 0.0, 6.0}, {"scrub_radius_m", 0.0, 0.10},
     {"caster_trail_m", 0.0, 0.065}, {"compliance_steer_deg_per_knm", 0.0, 1.5},
     {"compliance_steer_deg_per_kn", 0.0, 0.15},
+    /* [layout]: the bounds of an axle-position study (steeropt axles), optional */
+    {"overhang_front_m", 0.0, 10.0}, {"overhang_rear_m", 0.0, 10.0}, {"wheel_gap_m", 0.0, 10.0},
 };
+
+/* The [layout] keys, in the order of ms_veh_layout's has[] and value[]. */
+static const char *const layout_keys[MS_VEH_LAYOUT_KEYS] = {"overhang_front_m", "overhang_rear_m", "wheel_gap_m"};
 
 static const veh_range *range_of(const char *key)
 {
@@ -177,17 +182,19 @@ static int out_of_range(const char *name, unsigned lineno, const char *where, co
     return 1;
 }
 
-int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
-                     ms_vehicle_params *p, char *err, size_t errlen)
+static int parse_any(const char *text, const char *name, const char *base_dir, ms_vehicle_params *p,
+                     ms_veh_layout *lay_out, char *err, size_t errlen)
 {
     ms_vehicle_params v = *p;
+    ms_veh_layout lay;
+    memset(&lay, 0, sizeof lay);
     unsigned char seen_veh[N_VEH + 1];
     unsigned char seen_ax[MS_MAX_AXLES][N_AXK];
-    unsigned char seen_sec[MS_MAX_AXLES + 2];
+    unsigned char seen_sec[MS_MAX_AXLES + 3];
     memset(seen_veh, 0, sizeof seen_veh);
     memset(seen_ax, 0, sizeof seen_ax);
     memset(seen_sec, 0, sizeof seen_sec);
-    int sec = -1;           /* -1 none, 0 vehicle, 1..6 axleN, 7 tire */
+    int sec = -1;           /* -1 none, 0 vehicle, 1..6 axleN, 7 tire, 8 layout */
     int n_axles = -1;
     char tire_file[1024] = "";
     unsigned lineno = 0;
@@ -218,10 +225,12 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
                 sec = 0;
             else if (!strcmp(sn, "tire"))
                 sec = MS_MAX_AXLES + 1;
+            else if (!strcmp(sn, "layout"))
+                sec = MS_MAX_AXLES + 2;
             else if (!strncmp(sn, "axle", 4) && sn[4] >= '1' && sn[4] <= '0' + MS_MAX_AXLES && !sn[5])
                 sec = sn[4] - '0';
             else {
-                snprintf(err, errlen, "%s:%u: unknown section [%s] (allowed: vehicle, axle1..axle%d, tire)",
+                snprintf(err, errlen, "%s:%u: unknown section [%s] (allowed: vehicle, axle1..axle%d, tire, layout)",
                          name, lineno, sn, MS_MAX_AXLES);
                 return -1;
             }
@@ -262,6 +271,26 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
             snprintf(err, errlen, "%s:%u: %s = '%s' is not a number (allowed: a decimal number)", name, lineno,
                      key, val);
             return -1;
+        }
+        if (sec == MS_MAX_AXLES + 2) {
+            int i = -1;
+            for (int k = 0; k < MS_VEH_LAYOUT_KEYS; k++)
+                if (!strcmp(key, layout_keys[k]))
+                    i = k;
+            if (i < 0) {
+                snprintf(err, errlen, "%s:%u: unknown key '%s' in [layout] (allowed: overhang_front_m, "
+                         "overhang_rear_m, wheel_gap_m)", name, lineno, key);
+                return -1;
+            }
+            if (lay.has[i]) {
+                snprintf(err, errlen, "%s:%u: layout.%s given twice", name, lineno, key);
+                return -1;
+            }
+            if (out_of_range(name, lineno, "layout.", key, val, d, err, errlen))
+                return -1;
+            lay.has[i] = true;
+            lay.value[i] = d;
+            continue;
         }
         if (sec == 0) {
             if (!strcmp(key, "n_axles")) {
@@ -363,10 +392,24 @@ int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
         return -1;
     }
     *p = v;
+    if (lay_out)
+        *lay_out = lay;
     return 0;
 }
 
-int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t errlen)
+int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
+                     ms_vehicle_params *p, char *err, size_t errlen)
+{
+    return parse_any(text, name, base_dir, p, NULL, err, errlen);
+}
+
+int ms_vehfile_parse_layout(const char *text, const char *name, const char *base_dir, ms_vehicle_params *p,
+                            ms_veh_layout *lay, char *err, size_t errlen)
+{
+    return parse_any(text, name, base_dir, p, lay, err, errlen);
+}
+
+static int load_any(const char *path, ms_vehicle_params *p, ms_veh_layout *lay, char *err, size_t errlen)
 {
     char *text = ms_read_text_file(path, err, errlen);
     if (!text)
@@ -385,9 +428,19 @@ int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t er
         *slash = '\0';
     else
         snprintf(dir, sizeof dir, ".");
-    int rc = ms_vehfile_parse(text, vis, dir, p, err, errlen);
+    int rc = parse_any(text, vis, dir, p, lay, err, errlen);
     free(text);
     return rc;
+}
+
+int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t errlen)
+{
+    return load_any(path, p, NULL, err, errlen);
+}
+
+int ms_vehfile_load_layout(const char *path, ms_vehicle_params *p, ms_veh_layout *lay, char *err, size_t errlen)
+{
+    return load_any(path, p, lay, err, errlen);
 }
 
 int ms_vehfile_write(const char *path, const ms_vehicle_params *p, const char *tire_file,

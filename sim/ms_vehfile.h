@@ -3,16 +3,28 @@
  *   [vehicle]  whole-vehicle keys (names of ms_vehicle_params, units in the name)
  *   [axle1] .. [axleN]  per-axle keys (ms_axle_params)
  *   [tire]     file = name.tir  (relative to the vehicle file's directory), optional
+ *   [layout]   the bounds of an axle-position study (steeropt axles), optional, each key
+ *              optional: overhang_front_m, overhang_rear_m, wheel_gap_m (0 .. 10 m); not
+ *              model parameters (the model never reads them; docs/model.md)
  * '#' and ';' start comments.  Every key the model uses must be present exactly
  * once; unknown keys are rejected (a misspelt key must not silently fall back).
  */
 #ifndef MS_VEHFILE_H
 #define MS_VEHFILE_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
 #include "ms_vehicle.h"
+
+/* The [layout] section's keys as read: has[i] false for a key the file does not give.
+ * Order: overhang_front_m, overhang_rear_m, wheel_gap_m. */
+#define MS_VEH_LAYOUT_KEYS 3
+typedef struct {
+    bool has[MS_VEH_LAYOUT_KEYS];
+    double value[MS_VEH_LAYOUT_KEYS];
+} ms_veh_layout;
 
 /* Parse a vehicle file into *p (tire left untouched unless [tire] file = is given,
  * then that .tir is loaded).  Returns 0, or -1 with "file:line: why" in err. */
@@ -21,6 +33,11 @@ int ms_vehfile_load(const char *path, ms_vehicle_params *p, char *err, size_t er
 /* Parse from a string (name used in messages); tire file paths relative to base_dir. */
 int ms_vehfile_parse(const char *text, const char *name, const char *base_dir,
                      ms_vehicle_params *p, char *err, size_t errlen);
+
+/* ms_vehfile_load / ms_vehfile_parse that also return the [layout] section in *lay (set on success). */
+int ms_vehfile_load_layout(const char *path, ms_vehicle_params *p, ms_veh_layout *lay, char *err, size_t errlen);
+int ms_vehfile_parse_layout(const char *text, const char *name, const char *base_dir, ms_vehicle_params *p,
+                            ms_veh_layout *lay, char *err, size_t errlen);
 
 /* The physical range a vehicle file allows for key ("mass_kg", "axle2.x_m")
  * into *lo, *hi; -1 when key has none (n_axles, tire keys). */

@@ -20,6 +20,7 @@
 #include "ms_prob_dlc.h"
 #include "ms_steercfg.h"
 #include "ms_svg.h"
+#include "ms_vehfile.h"
 #include "steeropt.h"
 
 #define AX_MAX_SENS 41u
@@ -58,6 +59,7 @@ typedef struct {
     unsigned sens_points;
     double fd_step_mm;
     unsigned threads;
+    char bounds_from[160];      /* where each bound came from */
     /* results */
     int32_t opt_mdeg[MS_TURN_GENES], ref_mdeg[MS_TURN_GENES];
     double ref_pos[MS_AXLES_N];
@@ -475,10 +477,11 @@ static const char axles_help[] =
     "  --angles L1,..,R4    hold these maximum angles (deg, thesis signs); default: optimised\n"
     "  --config original|FILE  hold the angles of METHOD.md 1.1 or of a steeropt best.cfg\n"
     "  --bias B1            radius bias b1 of eq. 4.10, 0..1 (default 0.5)\n"
-    "  --overhang-front M   hull front ahead of axle 1's tire, 0..10 m (default 0.5)\n"
-    "  --overhang-rear M    hull rear behind axle 4's tire, 0..10 m (default 0.5)\n"
-    "  --wheel-gap M        gap between the tires of adjacent axles, 0..10 m (default 0.2;\n"
-    "                       minimum spacing = tire diameter + gap)\n"
+    "  --overhang-front M   hull front ahead of axle 1's tire, 0..10 m\n"
+    "  --overhang-rear M    hull rear behind axle 4's tire, 0..10 m\n"
+    "  --wheel-gap M        gap between the tires of adjacent axles, 0..10 m (minimum spacing =\n"
+    "                       tire diameter + gap); each of the three: the option, else the vehicle\n"
+    "                       file's [layout] key of that name (_m), else 0.5, 0.5, 0.2 m\n"
     "  --dlc-budget N       lane changes per layout search (default 1000, 0 = no lane change, >= 200)\n"
     "  --dlc-margin MM      the search's refinement seeks this clearance (default 1000: the most it\n"
     "                       finds within the budget)\n"
@@ -521,10 +524,17 @@ static int resume_settings(axles_run *s, const ms_ckpt_header *h)
         }
         s->angles_fixed = 1;
     }
+    const char *bf = ms_ckpt_extra(h, "bounds_from");
+    if (!bad && (!bf || strlen(bf) >= sizeof s->bounds_from)) {
+        bad = 1;
+        snprintf(err, sizeof err, "the checkpoint lacks extra bounds_from (or it is longer than %zu bytes)",
+                 sizeof s->bounds_from - 1);
+    }
     if (bad) {
         fprintf(stderr, "steeropt: --resume %s: %s\n", s->c.resume_dir, err);
         return 1;
     }
+    snprintf(s->bounds_from, sizeof s->bounds_from, "%s", bf);
     s->dlc_budget = u;
     s->sens_points = (unsigned)sp;
     return 0;
@@ -545,7 +555,7 @@ int cmd_axles(int argc, char **argv)
     s->margin_mm = AX_DEFAULT_MARGIN_MM;
     s->sens_points = AX_DEFAULT_SENS;
     s->fd_step_mm = AX_DEFAULT_FD_MM;
-    int angles_given = 0, config_given = 0;
+    int angles_given = 0, config_given = 0, of_given = 0, or_given = 0, gap_given = 0;
     const ms_opt opts[] = {
         {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = s->fixed_mdeg, .parse = opt_angles, .flags = SO_PROBLEM,
          .given = &angles_given},
@@ -553,11 +563,11 @@ int cmd_axles(int argc, char **argv)
          .given = &config_given},
         {.name = "--bias", .kind = MS_OPT_DOUBLE, .dst = &s->b1, .lo = 0.0, .hi = 1.0, .flags = SO_PROBLEM},
         {.name = "--overhang-front", .kind = MS_OPT_DOUBLE, .dst = &s->bo.overhang_front_m, .lo = 0.0, .hi = 10.0,
-         .allowed = "0 .. 10 m", .flags = SO_PROBLEM},
+         .allowed = "0 .. 10 m", .flags = SO_PROBLEM, .given = &of_given},
         {.name = "--overhang-rear", .kind = MS_OPT_DOUBLE, .dst = &s->bo.overhang_rear_m, .lo = 0.0, .hi = 10.0,
-         .allowed = "0 .. 10 m", .flags = SO_PROBLEM},
+         .allowed = "0 .. 10 m", .flags = SO_PROBLEM, .given = &or_given},
         {.name = "--wheel-gap", .kind = MS_OPT_DOUBLE, .dst = &s->bo.wheel_gap_m, .lo = 0.0, .hi = 10.0,
-         .allowed = "0 .. 10 m", .flags = SO_PROBLEM},
+         .allowed = "0 .. 10 m", .flags = SO_PROBLEM, .given = &gap_given},
         {.name = "--dlc-budget", .kind = MS_OPT_U64, .dst = &s->dlc_budget, .ulo = 0, .uhi = 10000000,
          .flags = SO_PROBLEM},
         {.name = "--dlc-margin", .kind = MS_OPT_DOUBLE, .dst = &s->margin_mm, .lo = 0.0, .hi = 100000.0,
@@ -583,11 +593,36 @@ int cmd_axles(int argc, char **argv)
                         "%u .. 10000000 lane changes)\n", s->dlc_budget, MS_DLC_SEARCH_MIN_BUDGET);
         return USAGE_ERR;
     }
+    char err[1200];
     if (setup_vehicle(&s->c))
         return USAGE_ERR;
+    /* the bounds: an option, else the vehicle file's [layout] key, else the documented default
+     * (a resumed run: the checkpoint's) */
+    int given[MS_VEH_LAYOUT_KEYS] = {of_given, or_given, gap_given};
+    const char *from[MS_VEH_LAYOUT_KEYS] = {"default", "default", "default"};
+    double *dst[MS_VEH_LAYOUT_KEYS] = {&s->bo.overhang_front_m, &s->bo.overhang_rear_m, &s->bo.wheel_gap_m};
+    ms_veh_layout lay;
+    memset(&lay, 0, sizeof lay);
+    if (s->c.vehicle_path && !s->c.resume_dir) {
+        ms_vehicle_params tmp = ms_vehicle_ref8x8;
+        if (ms_vehfile_load_layout(s->c.vehicle_path, &tmp, &lay, err, sizeof err)) {
+            fprintf(stderr, "steeropt: --vehicle: %s\n", err);
+            return USAGE_ERR;
+        }
+    }
+    for (int k = 0; k < MS_VEH_LAYOUT_KEYS && !s->c.resume_dir; k++) {
+        if (given[k])
+            from[k] = "option";
+        else if (lay.has[k]) {
+            *dst[k] = lay.value[k];
+            from[k] = "vehicle file";
+        }
+    }
+    if (!s->c.resume_dir)
+        snprintf(s->bounds_from, sizeof s->bounds_from, "overhang_front_m %s, overhang_rear_m %s, wheel_gap_m %s",
+                 from[0], from[1], from[2]);
     ms_turn_opts to;
     ms_turn_opts_default(&to);
-    char err[1200];
     if (ms_prob_axles_init(&s->x, s->c.vehicle, &to, s->b1, s->angles_fixed ? s->fixed_mdeg : NULL, &s->bo, err,
                            sizeof err)) {
         fprintf(stderr, "steeropt axles: %s\n", err);
@@ -624,7 +659,7 @@ int cmd_axles(int argc, char **argv)
         add_extra(&a, "wheel_gap_m", "%.17g", s->bo.wheel_gap_m) ||
         add_extra(&a, "dlc_budget", "%" PRIu64, s->dlc_budget) ||
         add_extra(&a, "dlc_margin_mm", "%.17g", s->margin_mm) || add_extra(&a, "sens_points", "%u", s->sens_points) ||
-        add_extra(&a, "fd_step_mm", "%.17g", s->fd_step_mm))
+        add_extra(&a, "fd_step_mm", "%.17g", s->fd_step_mm) || add_extra(&a, "bounds_from", "%s", s->bounds_from))
         return 1;
     return run_ga(&a, &s->c, "build/steeropt-axles");
 }

@@ -1,6 +1,6 @@
 /* fuzz_veh.c - libFuzzer target: the vehicle-file reader (sim/ms_vehfile).
  * Accepted files give a vehicle ms_vehicle_check accepts with every key in
- * the file's physical range; refused ones a clean message. */
+ * the file's physical range (the optional [layout] keys too); refused ones a clean message. */
 #include "fuzz_files.h"
 
 #include "ms_textfile.h"
@@ -17,9 +17,12 @@ int ms_fuzz_veh(const uint8_t *data, size_t size)
         ms_vehicle_params p = ms_vehicle_ref8x8;
         err[0] = '\0';
         /* no base directory: a [tire] file resolves from the working directory */
-        if (ms_vehfile_parse(t, "fuzz.veh", NULL, &p, err, sizeof err) == 0) {
+        ms_veh_layout lay;
+        if (ms_vehfile_parse_layout(t, "fuzz.veh", NULL, &p, &lay, err, sizeof err) == 0) {
             ms_vehicle_error ve;
             REQUIRE(ms_vehicle_check(&p, &ve) == MS_VEH_OK);
+            for (int k = 0; k < MS_VEH_LAYOUT_KEYS; k++)   /* [layout]: each key given in 0 .. 10 m */
+                REQUIRE(!lay.has[k] || (lay.value[k] >= 0.0 && lay.value[k] <= 10.0));
             accepted = 1;
             char key[64];
             for (size_t i = 1; i < ms_vehicle_param_count(p.n_axles); i++) {

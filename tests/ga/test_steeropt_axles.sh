@@ -104,7 +104,24 @@ else
   fail axles_angles_held "exit $rh: $(head -2 "$T/h.err")"
 fi
 
-# 7. bad options: clear errors, exit 2, nothing run
+# 7. the bounds from the vehicle file's [layout] section, an option over it, the defaults without
+mkdir -p "$T/veh" && cp data/ref8x8.tir "$T/veh/" && { cat data/ref8x8.veh; printf '\n[layout]\nwheel_gap_m = 0.3\noverhang_front_m = 0.7\n'; } > "$T/veh/v.veh"
+NOGA=(--pop 4 --max-gen 1 --dlc-budget 0 --sens-points 2 --quiet --threads 2)
+$SO axles "${NOGA[@]}" --vehicle "$T/veh/v.veh" --out "$T/l1" > "$T/l1.txt" 2> "$T/l1.err"; l1=$?
+$SO axles "${NOGA[@]}" --vehicle "$T/veh/v.veh" --wheel-gap 0.25 --out "$T/l2" > "$T/l2.txt" 2> "$T/l2.err"; l2=$?
+if [ $l1 = 0 ] && [ $l2 = 0 ] && [ "$(key "$T/l1.txt" min_spacing_m)" = 1.560 ] && [ "$(key "$T/l1.txt" bound_front_m)" = 2.670 ] \
+   && [ "$(key "$T/l1.txt" bound_rear_m)" = -2.870 ] \
+   && [ "$(key "$T/l1.txt" bounds_from)" = "overhang_front_m vehicle file, overhang_rear_m default, wheel_gap_m vehicle file" ] \
+   && [ "$(key "$T/l2.txt" min_spacing_m)" = 1.510 ] && [ "$(key "$T/l2.txt" bound_front_m)" = 2.670 ] \
+   && [ "$(key "$T/l2.txt" bounds_from)" = "overhang_front_m vehicle file, overhang_rear_m default, wheel_gap_m option" ] \
+   && [ "$(key "$T/a1.txt" bounds_from)" = "overhang_front_m default, overhang_rear_m default, wheel_gap_m default" ]; then
+  pass axles_bounds_from_vehicle_file
+else
+  fail axles_bounds_from_vehicle_file "exit $l1/$l2: $(head -2 "$T/l1.err" "$T/l2.err"); $(key "$T/l1.txt" bounds_from)"
+fi
+{ cat data/ref8x8.veh; printf '\n[layout]\nwheel_gap_m = 12\n'; } > "$T/veh/bad.veh"
+
+# 8. bad options: clear errors, exit 2, nothing run
 bad() { # name needle args...
   local name=$1 needle=$2; shift 2
   $SO axles "$@" --quiet --out "$T/bad_$name" > "$T/bad.txt" 2> "$T/bad.err"; local r=$?
@@ -120,3 +137,4 @@ bad three_axles '3 axles (allowed: 4' --vehicle data/example6x6.veh
 bad dlc_budget 'allowed: 0 = no lane change, or 200' --dlc-budget 100
 bad angles_and_config 'cannot both be given' --angles -27,-13.7,13.7,27,-23,-8.39,8.39,23 --config original
 bad sens_points "--sens-points" --sens-points 1
+bad layout_key 'layout.wheel_gap_m = 12 is out of range (allowed: 0 .. 10)' --vehicle "$T/veh/bad.veh"

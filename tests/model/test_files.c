@@ -241,6 +241,49 @@ static void test_veh_errors(void)
     free(t);
 }
 
+/* The optional [layout] section (steeropt axles' bounds): keys read, absent ones flagged, each
+ * range-checked, no repeats or unknown keys; the plain reader accepts it and the vehicle is the
+ * same. */
+static void test_veh_layout_section(void)
+{
+    char *t = slurp("data/ref8x8.veh");
+    MS_CHECK(t != NULL);
+    if (!t)
+        return;
+    char err[512];
+    const size_t n = strlen(t) + 256;
+    char *m = malloc(n);
+    MS_CHECK(m != NULL);
+    if (!m) {
+        free(t);
+        return;
+    }
+    snprintf(m, n, "%s\n[layout]\nwheel_gap_m = 0.3\noverhang_rear_m = 0.25\n", t);
+    ms_vehicle_params p = ms_vehicle_ref8x8, q = ms_vehicle_ref8x8;
+    ms_veh_layout lay;
+    MS_CHECK(ms_vehfile_parse_layout(m, "v", "data", &p, &lay, err, sizeof err) == 0);
+    MS_CHECK(!lay.has[0] && lay.has[1] && lay.has[2] && lay.value[1] == 0.25 && lay.value[2] == 0.3);
+    MS_CHECK(ms_vehfile_parse(m, "v", "data", &q, err, sizeof err) == 0);
+    MS_CHECK(memcmp(&p, &q, sizeof p) == 0);
+    MS_CHECK(ms_vehfile_parse_layout(t, "v", "data", &p, &lay, err, sizeof err) == 0);
+    MS_CHECK(!lay.has[0] && !lay.has[1] && !lay.has[2]);
+    const struct { const char *text, *expect; } bad[] = {
+        {"[layout]\nwheel_gap_m = 11\n", "layout.wheel_gap_m = 11 is out of range (allowed: 0 .. 10)"},
+        {"[layout]\noverhang_front_m = -0.1\n", "layout.overhang_front_m = -0.1 is out of range"},
+        {"[layout]\nwheel_gap_m = 0.2\nwheel_gap_m = 0.3\n", "layout.wheel_gap_m given twice"},
+        {"[layout]\nwheelgap_m = 0.2\n", "unknown key 'wheelgap_m' in [layout] (allowed: overhang_front_m"},
+        {"[layout]\n[layout]\n", "section [layout] given twice"},
+        {"[layout]\nwheel_gap_m = wide\n", "wheel_gap_m = 'wide' is not a number"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(m, n, "%s\n%s", t, bad[i].text);
+        MS_CHECK_MSG(ms_vehfile_parse_layout(m, "v", "data", &p, &lay, err, sizeof err) == -1, "case %zu accepted", i);
+        MS_CHECK_MSG(strstr(err, bad[i].expect) != NULL, "case %zu: '%s' lacks '%s'", i, err, bad[i].expect);
+    }
+    free(m);
+    free(t);
+}
+
 /* Every vehicle key but n_axles has a physical range, and the reference
  * vehicle sits inside every one. */
 static void test_veh_ranges(void)
@@ -288,6 +331,7 @@ int main(void)
     MS_RUN(test_tir_errors);
     MS_RUN(test_tir_policy);
     MS_RUN(test_veh_errors);
+    MS_RUN(test_veh_layout_section);
     MS_RUN(test_veh_ranges);
     MS_RUN(test_write_roundtrip);
     return ms_test_finish();
