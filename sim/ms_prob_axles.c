@@ -231,9 +231,18 @@ static void axles_gauss(void *ctx, ms_rng *rng, double *g, uint32_t k)
     g[k] += (x->hi[k] - x->lo[k]) / 10.0 * ms_rng_normal(rng); /* the engine's default sigma; repair follows */
 }
 
+void ms_prob_axles_set_dlc_check(ms_prob_axles *x, const ms_lane_params *lp, const ms_dlc_opts *o)
+{
+    x->dlc_check = true;
+    x->dlc_lp = *lp;
+    x->dlc_opts = *o;
+}
+
+#define DLC_MODEL_ERROR_VIOLATION 10.0
+
 static int axles_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
 {
-    (void)seed; /* the turn is deterministic */
+    (void)seed; /* the turn and the lane change are deterministic */
     const ms_prob_axles *x = ctx;
     ms_turn_result res;
     if (ms_prob_axles_simulate(x, g, NULL, &res) != MS_TURN_OK || res.lost) {
@@ -244,6 +253,19 @@ static int axles_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out
     }
     out->violation = 0.0;
     out->fitness = ms_prob_turn_biased(x->t.b1, res.radius_mm, res.max_slip_deg);
+    if (x->dlc_check) {
+        double pos[MS_AXLES_N];
+        int32_t mdeg[MS_TURN_GENES];
+        ms_vehicle_params vp;
+        ms_prob_axles_positions(x, g, pos);
+        ms_prob_axles_mdeg(x, g, mdeg);
+        ms_prob_axles_vehicle(x, pos, &vp);
+        ms_dlc_result dr;
+        if (ms_dlc_run_local(&vp, &x->dlc_opts, &x->dlc_lp, mdeg, NULL, &dr) != MS_DLC_OK)
+            out->violation = DLC_MODEL_ERROR_VIOLATION;
+        else if (dr.cost_mm > 0.0)
+            out->violation = dr.cost_mm / 1000.0;
+    }
     return 0;
 }
 

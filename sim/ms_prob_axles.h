@@ -29,6 +29,13 @@
  * reference layout gives the base vehicle unchanged (bit for bit).  A layout the
  * model refuses (e.g. an axle that would carry no sprung load) is infeasible
  * (violation 1, fitness -1e9), as is a turn that fails.
+ *
+ * The lane-change constraint (optional, ms_prob_axles_set_dlc_check): every layout whose turn
+ * is feasible is also driven through the double lane change by one fixed open-loop function
+ * (steeropt axles: the one tuned on the reference layout); a layout that does not pass with it
+ * is infeasible, violation = its course cost in metres (10 when the lane change ends in a model
+ * error).  A sufficient condition, not a necessary one: a layout that fails with that input may
+ * pass with a function tuned for it.
  */
 #ifndef MS_PROB_AXLES_H
 #define MS_PROB_AXLES_H
@@ -37,7 +44,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "ms_dlc.h"
 #include "ms_ga.h"
+#include "ms_lanefn.h"
 #include "ms_prob_turn.h"
 #include "ms_turn.h"
 #include "ms_vehicle.h"
@@ -70,6 +79,9 @@ typedef struct {
     double lo[MS_AXLES_MAX_GENES], hi[MS_AXLES_MAX_GENES], grid[MS_AXLES_MAX_GENES];
     uint32_t cuts[5];
     uint32_t n_cuts;
+    bool dlc_check;            /* the lane-change constraint */
+    ms_lane_params dlc_lp;
+    ms_dlc_opts dlc_opts;
 } ms_prob_axles;
 
 /* Set up the problem on vehicle vp (4 axles) with turn options o, bias b1 in [0, 1], the
@@ -77,6 +89,9 @@ typedef struct {
  * 0, or -1 with a message naming the field, the value and what is allowed in err. */
 int ms_prob_axles_init(ms_prob_axles *x, const ms_vehicle_params *vp, const ms_turn_opts *o, double b1,
                        const int32_t *fixed_mdeg, const ms_axles_bounds *bo, char *err, size_t errlen);
+
+/* Add the lane-change constraint: the lane change of options o driven by lp. */
+void ms_prob_axles_set_dlc_check(ms_prob_axles *x, const ms_lane_params *lp, const ms_dlc_opts *o);
 
 /* Fill the GA problem description (hooks bound to x). */
 void ms_prob_axles_problem(ms_prob_axles *x, ms_ga_problem *p);

@@ -20,6 +20,7 @@
 #include "ms_prob_dlc.h"
 #include "ms_steercfg.h"
 #include "ms_svg.h"
+#include "ms_textfile.h"
 #include "ms_vehfile.h"
 #include "steeropt.h"
 
@@ -60,6 +61,9 @@ typedef struct {
     double fd_step_mm;
     unsigned threads;
     char bounds_from[160];      /* where each bound came from */
+    int dlc_constraint;         /* --dlc-constraint: pass with the reference's function */
+    ms_lane_params lp_c;        /* that function */
+    layout_fig opt_c;           /* the optimum driven by it */
     /* results */
     int32_t opt_mdeg[MS_TURN_GENES], ref_mdeg[MS_TURN_GENES];
     double ref_pos[MS_AXLES_N];
@@ -155,6 +159,8 @@ static int item_search(void *ctx, uint32_t i)
     axles_run *s = ctx;
     if (stop_requested())
         return 0;
+    if (i == 1 && s->s_ref.ok)
+        return 0; /* searched before the run (--dlc-constraint) */
     return i == 0 ? search_layout(s, s->opt.pos, s->opt_mdeg, &s->s_opt)
                   : search_layout(s, s->ref_pos, s->ref_mdeg, &s->s_ref);
 }
@@ -227,6 +233,9 @@ static void print_layout(const char *prefix, const layout_fig *f, const layout_s
     printf("%sdlc_params=%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", prefix, a[0], a[1], a[2], a[3], a[4], a[5], a[6],
            a[7]);
     printf("%sdlc_status=%s\n", prefix, f->dlc_ok ? "ok" : ms_dlc_status_name(f->dlc.status));
+    if (!f->dlc_ok && f->dlc.status == MS_DLC_E_MODEL)
+        printf("%sdlc_model_error=%s (%s) at %.2f s\n", prefix, ms_vehicle_status_name(f->dlc.model_err.code),
+               f->dlc.model_err.field ? f->dlc.model_err.field : "-", f->dlc.simulated_s);
     printf("%sdlc_passed=%d\n%sdlc_cost_mm=%.3f\n%smin_clearance_mm=%.1f\n%slift_off=%d\n%smax_lat_acc_g=%.4f\n",
            prefix, f->dlc_ok && f->dlc.passed, prefix, f->dlc.cost_mm, prefix, search_clearance(ls, f), prefix,
            f->dlc.lift_off, prefix, f->dlc.max_lat_acc_g);
@@ -321,15 +330,28 @@ static int write_svg(const axles_run *s, const char *path)
     return ms_svg_close(&g) ? 0 : 1;
 }
 
+/* The reference design: the vehicle's own layout with the held angles, or the original configuration's. */
+static void set_reference(axles_run *s)
+{
+    for (unsigned k = 0; k < MS_AXLES_N; k++)
+        s->ref_pos[k] = (double)s->c.vehicle->axle[k].x_m;
+    memcpy(s->ref_mdeg, s->angles_fixed ? s->fixed_mdeg : ms_maxangles_original.thesis_mdeg, sizeof s->ref_mdeg);
+}
+
+static void print_params(const char *key, const ms_lane_params *lp)
+{
+    double a[MS_LANE_N_PARAMS];
+    ms_lane_params_to_array(lp, a);
+    printf("%s=%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", key, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+}
+
 static int axles_report(app *a, const ms_ga *ga, const char *dir)
 {
     axles_run *s = a->ctx;
     const double *best = ms_ga_genes(ga, 0);
     ms_prob_axles_positions(&s->x, best, s->opt.pos);
     ms_prob_axles_mdeg(&s->x, best, s->opt_mdeg);
-    for (unsigned k = 0; k < MS_AXLES_N; k++)
-        s->ref_pos[k] = (double)s->c.vehicle->axle[k].x_m;
-    memcpy(s->ref_mdeg, s->angles_fixed ? s->fixed_mdeg : ms_maxangles_original.thesis_mdeg, sizeof s->ref_mdeg);
+    set_reference(s);
     for (unsigned k = 0; k < MS_AXLES_N; k++)
         ms_prob_axles_range(&s->x, s->opt.pos, k, &s->sens_lo[k], &s->sens_hi[k]);
     ms_ga_pool pool;
@@ -378,6 +400,13 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
     printf("ref_inside_bounds=%d\n", ref_inside);
     print_layout("opt_", &s->opt, s->dlc_budget ? &s->s_opt : NULL);
     print_layout("ref_", &s->ref, s->dlc_budget ? &s->s_ref : NULL);
+    if (s->dlc_constraint) {
+        print_params("constraint_dlc_params", &s->lp_c);
+        eval_layout(s, s->opt.pos, s->opt_mdeg, &s->lp_c, &s->opt_c);
+        printf("opt_constraint_dlc_status=%s\nopt_constraint_dlc_passed=%d\nopt_constraint_min_clearance_mm=%.1f\n",
+               s->opt_c.dlc_ok ? "ok" : ms_dlc_status_name(s->opt_c.dlc.status), s->opt_c.dlc_ok && s->opt_c.dlc.passed,
+               clearance_of(&s->opt_c));
+    }
     printf("change_radius_mm=%.3f\nchange_max_slip_deg=%.4f\nchange_J=%.6f\n", v_radius(&s->opt) - v_radius(&s->ref),
            v_slip(&s->opt) - v_slip(&s->ref), s->opt.j - s->ref.j);
     if (s->dlc_budget)
@@ -486,6 +515,8 @@ static const char axles_help[] =
     "  --dlc-margin MM      the search's refinement seeks this clearance (default 1000: the most it\n"
     "                       finds within the budget)\n"
     "  --sens-points N      points per axle across its range, 2..41 (default 5, with the optimum)\n"
+    "  --dlc-constraint     a layout must also pass the lane change driven by the function tuned on\n"
+    "                       the reference layout (one lane change per evaluation; infeasible otherwise)\n"
     "  --fd-step MM         finite-difference step of the slopes, 1..500 mm (default 10)\n"
     "No J target by default (--best-target / --avg-target set one): the run ends at --max-gen or the stall.\n"
     "Files in --out DIR (default build/steeropt-axles): axles.csv, axles.svg and the harness's files.\n";
@@ -535,6 +566,28 @@ static int resume_settings(axles_run *s, const ms_ckpt_header *h)
         return 1;
     }
     snprintf(s->bounds_from, sizeof s->bounds_from, "%s", bf);
+    uint64_t dc = 0;
+    if (ms_ckpt_extra_uint(h, "dlc_constraint", 0, 1, &dc, err, sizeof err)) {
+        fprintf(stderr, "steeropt: --resume %s: %s\n", s->c.resume_dir, err[0] ? err : "no extra dlc_constraint");
+        return 1;
+    }
+    s->dlc_constraint = (int)dc;
+    if (dc) {
+        const char *cp = ms_ckpt_extra(h, "dlc_constraint_params");
+        double v[MS_LANE_N_PARAMS + 1];
+        ms_lane_check why;
+        if (!cp || ms_text_numbers(cp, v, MS_LANE_N_PARAMS + 1) != MS_LANE_N_PARAMS) {
+            fprintf(stderr, "steeropt: --resume %s: checkpoint extra dlc_constraint_params = '%s' (allowed: 8 numbers)\n",
+                    s->c.resume_dir, cp ? cp : "(missing)");
+            return 1;
+        }
+        ms_lane_params_from_array(&s->lp_c, v);
+        if (!ms_lane_params_validate(&s->lp_c, false, &why)) {
+            fprintf(stderr, "steeropt: --resume %s: checkpoint extra dlc_constraint_params: %s: %s\n", s->c.resume_dir,
+                    ms_lane_param_name(why.param), why.rule);
+            return 1;
+        }
+    }
     s->dlc_budget = u;
     s->sens_points = (unsigned)sp;
     return 0;
@@ -574,6 +627,7 @@ int cmd_axles(int argc, char **argv)
          .allowed = "0 .. 100000 mm", .flags = SO_PROBLEM},
         {.name = "--sens-points", .kind = MS_OPT_UINT, .dst = &s->sens_points, .ulo = 2, .uhi = AX_MAX_SENS,
          .flags = SO_PROBLEM},
+        {.name = "--dlc-constraint", .kind = MS_OPT_FLAG, .dst = &s->dlc_constraint, .flags = SO_PROBLEM},
         {.name = "--fd-step", .kind = MS_OPT_DOUBLE, .dst = &s->fd_step_mm, .lo = 1.0, .hi = 500.0,
          .allowed = "1 .. 500 mm", .flags = SO_PROBLEM},
     };
@@ -639,6 +693,30 @@ int cmd_axles(int argc, char **argv)
         }
     }
     s->threads = s->c.threads ? s->c.threads : ms_ga_pool_cores();
+    set_reference(s);
+    if (s->dlc_constraint && !s->c.resume_dir) {
+        if (!s->dlc_budget) {
+            fprintf(stderr, "steeropt axles: --dlc-constraint needs a lane-change search of the reference layout "
+                            "(allowed: --dlc-budget 200 .. 10000000, not 0)\n");
+            return USAGE_ERR;
+        }
+        if (!s->c.quiet)
+            fprintf(stderr, "lane-change search of the reference layout for the constraint's function (at most %"
+                            PRIu64 " lane changes)\n", s->dlc_budget);
+        if (search_layout(s, s->ref_pos, s->ref_mdeg, &s->s_ref) || !s->s_ref.r.passed) {
+            fprintf(stderr, "steeropt axles: --dlc-constraint: the reference layout does not pass the lane change "
+                            "within --dlc-budget %" PRIu64 " (cost %.1f mm): no function to hold; allowed: a larger "
+                            "--dlc-budget\n", s->dlc_budget, s->s_ref.r.cost_mm);
+            return 1;
+        }
+        s->lp_c = s->s_ref.lp;
+    }
+    if (s->dlc_constraint) {
+        ms_dlc_opts o;
+        dlc_opts(&o);
+        o.stop_after_course = true; /* the cost is complete once every corner has left the course */
+        ms_prob_axles_set_dlc_check(&s->x, &s->lp_c, &o);
+    }
     ms_ga_problem p;
     ms_prob_axles_problem(&s->x, &p);
     app a;
@@ -659,7 +737,15 @@ int cmd_axles(int argc, char **argv)
         add_extra(&a, "wheel_gap_m", "%.17g", s->bo.wheel_gap_m) ||
         add_extra(&a, "dlc_budget", "%" PRIu64, s->dlc_budget) ||
         add_extra(&a, "dlc_margin_mm", "%.17g", s->margin_mm) || add_extra(&a, "sens_points", "%u", s->sens_points) ||
-        add_extra(&a, "fd_step_mm", "%.17g", s->fd_step_mm) || add_extra(&a, "bounds_from", "%s", s->bounds_from))
+        add_extra(&a, "fd_step_mm", "%.17g", s->fd_step_mm) || add_extra(&a, "bounds_from", "%s", s->bounds_from) ||
+        add_extra(&a, "dlc_constraint", "%d", s->dlc_constraint))
         return 1;
+    if (s->dlc_constraint) {
+        double v[MS_LANE_N_PARAMS];
+        ms_lane_params_to_array(&s->lp_c, v);
+        if (add_extra(&a, "dlc_constraint_params", "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", v[0], v[1], v[2],
+                      v[3], v[4], v[5], v[6], v[7]))
+            return 1;
+    }
     return run_ga(&a, &s->c, "build/steeropt-axles");
 }
