@@ -281,11 +281,53 @@ static void test_axles_what_follows_a_layout(void)
     MS_CHECK(p.eval(p.ctx, g, 0, &e) == 0 && e.violation > 0.0);
 }
 
+/* The lane-change constraint: the reference layout passes with a function that passes on it
+ * (steersim dlc's README function, the lane-change study's angles); a layout that fails with it
+ * is infeasible by its course cost in metres. */
+static void test_axles_dlc_constraint(void)
+{
+    ms_prob_axles x;
+    setup(&x, ms_dlc_default_angles_mdeg);
+    const double a[MS_LANE_N_PARAMS] = {3.033092, 2.686204, 3.219372, 3.141237, 3.105708, 4.736632, 3.321432, 5.189547};
+    ms_lane_params lp;
+    ms_lane_params_from_array(&lp, a);
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.stop_after_course = true;
+    ms_prob_axles_set_dlc_check(&x, &lp, &o);
+    ms_ga_problem p;
+    ms_prob_axles_problem(&x, &p);
+    double ref[4];
+    for (unsigned k = 0; k < 4; k++)
+        ref[k] = (double)ms_vehicle_ref8x8.axle[k].x_m;
+    ms_dlc_result r;
+    MS_CHECK(ms_dlc_run_local(&ms_vehicle_ref8x8, &o, &lp, ms_dlc_default_angles_mdeg, NULL, &r) == MS_DLC_OK &&
+             r.cost_mm == 0.0);
+    ms_ga_eval e;
+    MS_CHECK(p.eval(p.ctx, ref, 0, &e) == 0);
+    MS_CHECK_MSG(e.violation == 0.0, "reference layout: violation %g", e.violation);
+    /* moved layouts: each one's violation is its own lane change's cost (m); one of them fails */
+    const double moved[3][4] = {{2.2, 0.6, -0.9, -2.6}, {2.87, 1.2, -1.2, -2.87}, {1.9, 0.43, -1.1, -2.6}};
+    int failed = 0;
+    for (int i = 0; i < 3; i++) {
+        ms_vehicle_params vp;
+        ms_prob_axles_vehicle(&x, moved[i], &vp);
+        const int ok = ms_dlc_run_local(&vp, &o, &lp, ms_dlc_default_angles_mdeg, NULL, &r) == MS_DLC_OK;
+        MS_CHECK(p.eval(p.ctx, moved[i], 0, &e) == 0);
+        const double want = !ok ? 10.0 : r.cost_mm > 0.0 ? r.cost_mm / 1000.0 : 0.0;
+        MS_CHECK_MSG(e.violation == want, "layout %d: violation %.17g, lane change %s cost %.3f mm", i, e.violation,
+                     ok ? "ok" : "error", r.cost_mm);
+        failed += e.violation > 0.0;
+    }
+    MS_CHECK_MSG(failed >= 1, "no moved layout fails the lane change with the reference's function");
+}
+
 int main(void)
 {
     MS_RUN(test_axles_bounds_from_hull_and_tire);
     MS_RUN(test_axles_repair_and_hooks_keep_rules);
     MS_RUN(test_axles_reference_layout_is_the_turn_problem);
     MS_RUN(test_axles_what_follows_a_layout);
+    MS_RUN(test_axles_dlc_constraint);
     return ms_test_finish();
 }

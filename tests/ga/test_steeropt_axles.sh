@@ -2,7 +2,8 @@
 # steeropt axles end to end on short runs: the report's keys and a valid layout, the reference
 # layout's turn equal to steersim's, the CSV and the SVG (well-formed, three sensitivity panels
 # and the layout drawing), the same result on 1 and 2 threads, --resume raising --max-gen equal
-# to the longer run, the angles held, bad options with clear errors.
+# to the longer run, the angles held, the bounds from the vehicle file's [layout], the lane-change
+# constraint, bad options with clear errors.
 # Output protocol: PASS/FAIL/SKIPPED lines (tests/run_tests.sh).
 SO=build/steeropt
 T=$(mktemp -d /tmp/ms_axles.XXXXXX) || exit 2
@@ -121,7 +122,18 @@ else
 fi
 { cat data/ref8x8.veh; printf '\n[layout]\nwheel_gap_m = 12\n'; } > "$T/veh/bad.veh"
 
-# 8. bad options: clear errors, exit 2, nothing run
+# 8. --dlc-constraint: the reference layout's tuned function held as a constraint; the optimum passes with it
+$SO axles --dlc-constraint --pop 4 --max-gen 1 --seed 3 --dlc-budget 1000 --sens-points 2 --quiet --threads 2 \
+  --out "$T/c" > "$T/c.txt" 2> "$T/c.err"; rc=$?
+if [ $rc = 0 ] && [ "$(key "$T/c.txt" dlc_constraint)" = 1 ] && [ "$(key "$T/c.txt" best_violation)" = 0 ] \
+   && [ "$(key "$T/c.txt" ref_dlc_passed)" = 1 ] && [ "$(key "$T/c.txt" opt_constraint_dlc_passed)" = 1 ] \
+   && [ "$(key "$T/c.txt" constraint_dlc_params)" = "$(key "$T/c.txt" ref_dlc_params)" ]; then
+  pass axles_dlc_constraint
+else
+  fail axles_dlc_constraint "exit $rc: $(head -2 "$T/c.err")"
+fi
+
+# 9. bad options: clear errors, exit 2, nothing run
 bad() { # name needle args...
   local name=$1 needle=$2; shift 2
   $SO axles "$@" --quiet --out "$T/bad_$name" > "$T/bad.txt" 2> "$T/bad.err"; local r=$?
@@ -137,4 +149,5 @@ bad three_axles '3 axles (allowed: 4' --vehicle data/example6x6.veh
 bad dlc_budget 'allowed: 0 = no lane change, or 200' --dlc-budget 100
 bad angles_and_config 'cannot both be given' --angles -27,-13.7,13.7,27,-23,-8.39,8.39,23 --config original
 bad sens_points "--sens-points" --sens-points 1
+bad constraint_without_search 'dlc-constraint needs a lane-change search' --dlc-constraint --dlc-budget 0
 bad layout_key 'layout.wheel_gap_m = 12 is out of range (allowed: 0 .. 10)' --vehicle "$T/veh/bad.veh"
