@@ -44,6 +44,7 @@ typedef struct {
 typedef struct {
     int ok;
     int seeded;                 /* the first population around the model estimate */
+    ms_lane_estimate est;       /* that estimate (the linear model's gains of this layout) */
     ms_dlc_search_result r;
     ms_lane_params lp;
 } layout_search;
@@ -113,9 +114,8 @@ static int search_layout(const axles_run *s, const double *pos, const int32_t *m
     if (!ms_prob_dlc_init_ex(&d, &vp, &o, mdeg, MS_LANE_B1_FIXED_S, true, lo, hi, NULL))
         return -1;
     d.margin_mm = s->margin_mm;
-    ms_lane_estimate e;
     const char *why = NULL;
-    if (ms_lane_estimate_run(&vp, mdeg, &o, true, &e, &why) == 0 && ms_prob_dlc_seed(&d, &e.lp))
+    if (ms_lane_estimate_run(&vp, mdeg, &o, true, &ls->est, &why) == 0 && ms_prob_dlc_seed(&d, &ls->est.lp))
         ls->seeded = 1;
     ms_ga_settings set;
     ms_dlc_search_settings(&set, s->c.set.seed);
@@ -228,6 +228,11 @@ static void print_layout(const char *prefix, const layout_fig *f, const layout_s
         return;
     double a[MS_LANE_N_PARAMS];
     ms_lane_params_to_array(&ls->lp, a);
+    if (ls->seeded)
+        printf("%sest_lat_acc_gain_mps2_per_deg=%.4f\n%sest_yaw_rate_gain_dps_per_deg=%.4f\n"
+               "%sest_understeer_rad_per_mps2=%.6f\n%sest_delay_s=%.4f\n",
+               prefix, ls->est.lat_acc_gain, prefix, ls->est.yaw_rate_gain, prefix, ls->est.understeer_rad_per_mps2,
+               prefix, ls->est.delay_s);
     printf("%sdlc_seeded_from_model=%d\n%sdlc_evaluations=%u\n%sdlc_refined=%d\n", prefix, ls->seeded, prefix,
            ls->r.evaluations, prefix, ls->r.refined ? 1 : 0);
     printf("%sdlc_params=%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", prefix, a[0], a[1], a[2], a[3], a[4], a[5], a[6],
