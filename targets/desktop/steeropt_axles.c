@@ -206,6 +206,18 @@ static double slope(const axles_run *s, unsigned k, double (*val)(const layout_f
     return (val(b) - val(a)) / (xb - xa);
 }
 
+/* One-sided: x0 - h to x0 (side 0) or x0 to x0 + h (side 1).  The maximum slip and the clearance
+ * are a maximum / minimum over tires and corners: at an optimum they often have a kink, where the
+ * central difference is the mean of two different one-sided slopes. */
+static double slope_side(const axles_run *s, unsigned k, unsigned side, double (*val)(const layout_fig *))
+{
+    const layout_fig *f = &s->fd[k][side];
+    const double d = f->pos[k] - s->opt.pos[k];
+    if (d == 0.0)
+        return NAN;
+    return (val(f) - val(&s->opt)) / d;
+}
+
 static double v_radius(const layout_fig *f) { return f->turn_ok ? f->turn.radius_mm : NAN; }
 static double v_slip(const layout_fig *f) { return f->turn_ok ? f->turn.max_slip_deg : NAN; }
 static double v_j(const layout_fig *f) { return f->j; }
@@ -430,6 +442,13 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
         printf("x%u_dradius_dx_mm_per_m=%.3f\nx%u_dslip_dx_deg_per_m=%.5f\nx%u_dJ_dx_per_m=%.6f\n", k + 1u,
                slope(s, k, v_radius), k + 1u, slope(s, k, v_slip), k + 1u, slope(s, k, v_j));
         printf("x%u_dclearance_dx_mm_per_m=%.2f\n", k + 1u, slope(s, k, clearance_of));
+        static const char *const side_name[2] = {"back", "fwd"};
+        for (unsigned sd = 0; sd < 2; sd++)
+            printf("x%u_dradius_dx_%s_mm_per_m=%.3f\nx%u_dslip_dx_%s_deg_per_m=%.5f\nx%u_dJ_dx_%s_per_m=%.6f\n"
+                   "x%u_dclearance_dx_%s_mm_per_m=%.2f\n",
+                   k + 1u, side_name[sd], slope_side(s, k, sd, v_radius), k + 1u, side_name[sd],
+                   slope_side(s, k, sd, v_slip), k + 1u, side_name[sd], slope_side(s, k, sd, v_j), k + 1u,
+                   side_name[sd], slope_side(s, k, sd, clearance_of));
     }
     char path[PATH_CAP];
     if (path_in(path, sizeof path, dir, "axles.csv"))
@@ -465,7 +484,8 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
         printf("%-24s %12s %12s\n", "lane change", s->ref.dlc_ok && s->ref.dlc.passed ? "pass" : "fail",
                s->opt.dlc_ok && s->opt.dlc.passed ? "pass" : "fail");
     }
-    printf("\n%-5s %14s %16s %14s %20s\n", "axle", "radius mm/m", "slip deg/m", "J 1/m", "clearance mm/m");
+    printf("\ncentral differences at the optimum (one-sided: the _back / _fwd keys)\n");
+    printf("%-5s %14s %16s %14s %20s\n", "axle", "radius mm/m", "slip deg/m", "J 1/m", "clearance mm/m");
     for (unsigned k = 0; k < MS_AXLES_N; k++)
         printf("%-5u %14.2f %16.4f %14.5f %20.1f\n", k + 1u, slope(s, k, v_radius), slope(s, k, v_slip),
                slope(s, k, v_j), slope(s, k, clearance_of));
