@@ -173,15 +173,21 @@ void ms_prob_axles_vehicle(const ms_prob_axles *x, const double pos_m[MS_AXLES_N
     out->yaw_inertia_kgm2 = (ms_real)((double)b->yaw_inertia_kgm2 + d_iz);
 }
 
+/* An individual's vehicle and maximum angles. */
+static void individual(const ms_prob_axles *x, const double *genes, ms_vehicle_params *vp, int32_t *mdeg)
+{
+    double pos[MS_AXLES_N];
+    ms_prob_axles_positions(x, genes, pos);
+    ms_prob_axles_mdeg(x, genes, mdeg);
+    ms_prob_axles_vehicle(x, pos, vp);
+}
+
 ms_turn_status ms_prob_axles_simulate(const ms_prob_axles *x, const double *genes, ms_trace *trace,
                                       ms_turn_result *res)
 {
-    double pos[MS_AXLES_N];
     int32_t mdeg[MS_TURN_GENES];
     ms_vehicle_params vp;
-    ms_prob_axles_positions(x, genes, pos);
-    ms_prob_axles_mdeg(x, genes, mdeg);
-    ms_prob_axles_vehicle(x, pos, &vp);
+    individual(x, genes, &vp, mdeg);
     return ms_turn_run_local(&vp, &x->t.opts, mdeg, trace, res);
 }
 
@@ -254,12 +260,9 @@ static int axles_eval(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out
     out->violation = 0.0;
     out->fitness = ms_prob_turn_biased(x->t.b1, res.radius_mm, res.max_slip_deg);
     if (x->dlc_check) {
-        double pos[MS_AXLES_N];
         int32_t mdeg[MS_TURN_GENES];
         ms_vehicle_params vp;
-        ms_prob_axles_positions(x, g, pos);
-        ms_prob_axles_mdeg(x, g, mdeg);
-        ms_prob_axles_vehicle(x, pos, &vp);
+        individual(x, g, &vp, mdeg);
         ms_dlc_result dr;
         if (ms_dlc_run_local(&vp, &x->dlc_opts, &x->dlc_lp, mdeg, NULL, &dr) != MS_DLC_OK)
             out->violation = DLC_MODEL_ERROR_VIOLATION;

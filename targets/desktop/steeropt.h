@@ -68,6 +68,12 @@ int setup_vehicle(common_opts *c);
 /* The message for a vehicle the 8-gene problems cannot take; returns 1. */
 int need_4_axles(void);
 
+/* ms_opt parsers of the 8 maximum angles into an int32_t[8] (thesis mdeg): --angles L1,..,R4 (deg)
+ * and --config original|FILE (METHOD.md 1.1 or a steeropt best.cfg); USAGE_ERR after a message
+ * prefixed by prog. */
+int so_opt_angles(const char *prog, const char *opt, const char *val, void *dst);
+int so_opt_config(const char *prog, const char *opt, const char *val, void *dst);
+
 /* A number lo..hi for option opt (the message of sim/ms_cli). */
 int parse_f(const char *opt, const char *s, double lo, double hi, double *v);
 

@@ -493,34 +493,6 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
     return rc;
 }
 
-static int opt_angles(const char *prog, const char *opt, const char *val, void *dst)
-{
-    char err[800];
-    (void)opt;
-    if (ms_steercfg_parse_deg(val, 4, dst, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, err);
-        return USAGE_ERR;
-    }
-    return 0;
-}
-
-/* --config original|FILE (as steeropt dlc). */
-static int opt_config(const char *prog, const char *opt, const char *val, void *dst)
-{
-    (void)opt;
-    int32_t *mdeg = dst;
-    if (val && !strcmp(val, "original")) {
-        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, 8 * sizeof *mdeg);
-        return 0;
-    }
-    char err[800];
-    if (!val || ms_steercfg_from_args(NULL, val, 4, NULL, mdeg, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, val ? err : "--config: missing value");
-        return USAGE_ERR;
-    }
-    return 0;
-}
-
 static const char axles_help[] =
     "usage: steeropt axles [--angles L1,..,R4 | --config original|FILE] [options]\n"
     "Optimise the longitudinal positions of the 4 axles (and the 8 maximum angles, unless fixed)\n"
@@ -635,9 +607,9 @@ int cmd_axles(int argc, char **argv)
     s->fd_step_mm = AX_DEFAULT_FD_MM;
     int angles_given = 0, config_given = 0, of_given = 0, or_given = 0, gap_given = 0;
     const ms_opt opts[] = {
-        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = s->fixed_mdeg, .parse = opt_angles, .flags = SO_PROBLEM,
+        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = s->fixed_mdeg, .parse = so_opt_angles, .flags = SO_PROBLEM,
          .given = &angles_given},
-        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = s->fixed_mdeg, .parse = opt_config, .flags = SO_PROBLEM,
+        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = s->fixed_mdeg, .parse = so_opt_config, .flags = SO_PROBLEM,
          .given = &config_given},
         {.name = "--bias", .kind = MS_OPT_DOUBLE, .dst = &s->b1, .lo = 0.0, .hi = 1.0, .flags = SO_PROBLEM},
         {.name = "--overhang-front", .kind = MS_OPT_DOUBLE, .dst = &s->bo.overhang_front_m, .lo = 0.0, .hi = 10.0,

@@ -11,6 +11,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "ms_cfgfile.h"
+#include "ms_steercfg.h"
 #include "ms_vehfile.h"
 #include "steeropt.h"
 
@@ -46,6 +48,33 @@ int parse_f(const char *opt, const char *s, double lo, double hi, double *v)
     char allowed[96];
     snprintf(allowed, sizeof allowed, "number %g .. %g", lo, hi);
     return ms_cli_number("steeropt", opt, s, lo, hi, allowed, v);
+}
+
+int so_opt_angles(const char *prog, const char *opt, const char *val, void *dst)
+{
+    char err[800];
+    (void)opt;
+    if (ms_steercfg_parse_deg(val, 4, dst, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, err);
+        return USAGE_ERR;
+    }
+    return 0;
+}
+
+int so_opt_config(const char *prog, const char *opt, const char *val, void *dst)
+{
+    (void)opt;
+    int32_t *mdeg = dst;
+    if (val && !strcmp(val, "original")) {
+        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, 8 * sizeof *mdeg);
+        return 0;
+    }
+    char err[800];
+    if (!val || ms_steercfg_from_args(NULL, val, 4, NULL, mdeg, err, sizeof err) != 0) {
+        fprintf(stderr, "%s: %s\n", prog, val ? err : "--config: missing value");
+        return USAGE_ERR;
+    }
+    return 0;
 }
 
 static const char common_help[] =

@@ -79,34 +79,6 @@ static int opt_params(const char *prog, const char *opt, const char *val, void *
     return 0;
 }
 
-static int opt_angles(const char *prog, const char *opt, const char *val, void *dst)
-{
-    char err[800];
-    (void)opt;
-    if (ms_steercfg_parse_deg(val, 4, dst, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, err);
-        return USAGE_ERR;
-    }
-    return 0;
-}
-
-/* --config original|FILE (as steeropt dlc). */
-static int opt_config(const char *prog, const char *opt, const char *val, void *dst)
-{
-    (void)opt;
-    int32_t *mdeg = dst;
-    if (val && !strcmp(val, "original")) {
-        memcpy(mdeg, ms_maxangles_original.thesis_mdeg, 8 * sizeof *mdeg);
-        return 0;
-    }
-    char err[800];
-    if (!val || ms_steercfg_from_args(NULL, val, 4, NULL, mdeg, err, sizeof err) != 0) {
-        fprintf(stderr, "%s: %s\n", prog, val ? err : "--config: missing value");
-        return USAGE_ERR;
-    }
-    return 0;
-}
-
 /* One strategy's figures. */
 typedef struct {
     ms_steer_params par;
@@ -263,8 +235,8 @@ int cmd_strategies(int argc, char **argv)
     s->turn_kmh = 10.0;
     const ms_opt opts[] = {
         {.name = "--strategies", .kind = MS_OPT_CUSTOM, .dst = &s->sl, .parse = opt_strategies},
-        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = s->mdeg, .parse = opt_angles},
-        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = s->mdeg, .parse = opt_config},
+        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = s->mdeg, .parse = so_opt_angles},
+        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = s->mdeg, .parse = so_opt_config},
         {.name = "--params", .kind = MS_OPT_CUSTOM, .dst = &s->po, .parse = opt_params},
         {.name = "--polish", .kind = MS_OPT_U64, .dst = &s->polish, .ulo = 0, .uhi = 10000000},
         {.name = "--turn-speed", .kind = MS_OPT_DOUBLE, .dst = &s->turn_kmh, .lo = 1.8, .hi = 60.0,
