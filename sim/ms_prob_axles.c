@@ -143,14 +143,18 @@ void ms_prob_axles_repair_positions(const ms_prob_axles *x, double pos_m[MS_AXLE
 void ms_prob_axles_range(const ms_prob_axles *x, const double pos_m[MS_AXLES_N], unsigned k, double *lo_m,
                          double *hi_m)
 {
-    const double s = (double)x->spacing_mm * MS_AXLES_GRID_M;
-    double lo = (double)x->lo_mm[k] * MS_AXLES_GRID_M, hi = (double)x->hi_mm[k] * MS_AXLES_GRID_M;
-    if (k > 0 && pos_m[k - 1] - s < hi)
-        hi = pos_m[k - 1] - s;
-    if (k + 1 < MS_AXLES_N && pos_m[k + 1] + s > lo)
-        lo = pos_m[k + 1] + s;
-    *lo_m = lo;
-    *hi_m = hi;
+    /* whole millimetres, the genes' representation (mm * grid): a bound equal to a position is equal */
+    int64_t lo = x->lo_mm[k], hi = x->hi_mm[k];
+    if (k > 0 && isfinite(pos_m[k - 1])) {
+        const int64_t h = (int64_t)llround(pos_m[k - 1] * 1000.0) - x->spacing_mm;
+        hi = h < hi ? h : hi;
+    }
+    if (k + 1 < MS_AXLES_N && isfinite(pos_m[k + 1])) {
+        const int64_t l = (int64_t)llround(pos_m[k + 1] * 1000.0) + x->spacing_mm;
+        lo = l > lo ? l : lo;
+    }
+    *lo_m = (double)lo * MS_AXLES_GRID_M;
+    *hi_m = (double)hi * MS_AXLES_GRID_M;
 }
 
 void ms_prob_axles_vehicle(const ms_prob_axles *x, const double pos_m[MS_AXLES_N], ms_vehicle_params *out)

@@ -111,7 +111,8 @@ void ms_prob_axles_genes(const ms_prob_axles *x, const double pos_m[MS_AXLES_N],
 /* The repair of the positions (m) in place (see above). */
 void ms_prob_axles_repair_positions(const ms_prob_axles *x, double pos_m[MS_AXLES_N]);
 
-/* The range (m) axle k may take with the other positions held: its bounds, and s from its neighbours. */
+/* The range (m) axle k may take with the other positions held: its bounds, and s from its neighbours
+ * (whole millimetres, the neighbours' positions rounded to them). */
 void ms_prob_axles_range(const ms_prob_axles *x, const double pos_m[MS_AXLES_N], unsigned k, double *lo_m,
                          double *hi_m);
 

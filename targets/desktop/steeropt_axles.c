@@ -142,7 +142,7 @@ static double sens_x(const axles_run *s, unsigned k, unsigned i)
     }
     if (i == near)
         return x0;
-    return round((lo + (hi - lo) * i / (n - 1)) * 1000.0) / 1000.0;
+    return round((lo + (hi - lo) * i / (n - 1)) / MS_AXLES_GRID_M) * MS_AXLES_GRID_M; /* the genes' grid */
 }
 
 /* The finite-difference points of axle k: x0 - h and x0 + h, each clamped to the axle's range (a
@@ -201,7 +201,7 @@ static double slope(const axles_run *s, unsigned k, double (*val)(const layout_f
 {
     const layout_fig *a = &s->fd[k][0], *b = &s->fd[k][1];
     const double xa = a->pos[k], xb = b->pos[k];
-    if (!(xb > xa))
+    if (!(xb - xa >= 0.5 * MS_AXLES_GRID_M)) /* no room to move */
         return NAN;
     return (val(b) - val(a)) / (xb - xa);
 }
@@ -213,7 +213,7 @@ static double slope_side(const axles_run *s, unsigned k, unsigned side, double (
 {
     const layout_fig *f = &s->fd[k][side];
     const double d = f->pos[k] - s->opt.pos[k];
-    if (d == 0.0)
+    if (fabs(d) < 0.5 * MS_AXLES_GRID_M) /* the optimum at that end of its range */
         return NAN;
     return (val(f) - val(&s->opt)) / d;
 }

@@ -170,6 +170,15 @@ static void test_axles_repair_and_hooks_keep_rules(void)
     ms_prob_axles_range(&x, pos, 0, &lo, &hi);
     MS_CHECK_NEAR(lo, 2.46, 1e-12);
     MS_CHECK_NEAR(hi, 2.87, 1e-12);
+    /* an axle at the end of its range (the GA's grid values mm * 0.001): the end is its position,
+     * exactly (the sensitivities' one-sided differences rely on it) */
+    const double tight[4] = {2600 * 0.001, 1140 * 0.001, -1409 * 0.001, -2869 * 0.001};
+    ms_prob_axles_range(&x, tight, 1, &lo, &hi);
+    MS_CHECK(hi == tight[1]);
+    ms_prob_axles_range(&x, tight, 2, &lo, &hi);
+    MS_CHECK(lo == tight[2]);
+    ms_prob_axles_range(&x, tight, 3, &lo, &hi);
+    MS_CHECK(hi == tight[3] && lo == -2870 * 0.001);
 }
 
 static void test_axles_reference_layout_is_the_turn_problem(void)
