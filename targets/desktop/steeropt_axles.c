@@ -71,6 +71,7 @@ typedef struct {
     layout_fig opt, ref;
     layout_search s_opt, s_ref;
     layout_fig sens[MS_AXLES_N][AX_MAX_SENS];
+    layout_fig sens_c[MS_AXLES_N][AX_MAX_SENS];   /* --dlc-constraint: the points with its function */
     double sens_lo[MS_AXLES_N], sens_hi[MS_AXLES_N];
     layout_fig fd[MS_AXLES_N][2];
 } axles_run;
@@ -178,6 +179,8 @@ static int item_point(void *ctx, uint32_t i)
         const unsigned k = i / s->sens_points, j = i % s->sens_points;
         pos[k] = sens_x(s, k, j);
         eval_layout(s, pos, s->opt_mdeg, lp, &s->sens[k][j]);
+        if (s->dlc_constraint)
+            eval_layout(s, pos, s->opt_mdeg, &s->lp_c, &s->sens_c[k][j]);
     } else {
         const unsigned q = i - n_sens, k = q / 2u, side = q % 2u;
         pos[k] = fd_x(s, k, side);
@@ -438,6 +441,11 @@ static int axles_report(app *a, const ms_ga *ga, const char *dir)
                    "dlc_passed %d lift_off %d\n",
                    k + 1u, j + 1u, f->pos[k] - s->opt.pos[k], f->pos[k], v_radius(f), v_slip(f), f->j,
                    clearance_of(f), f->dlc_ok && f->dlc.passed, f->dlc_ok && f->dlc.lift_off);
+            if (s->dlc_constraint) {
+                const layout_fig *fc = &s->sens_c[k][j];
+                printf("x%u_p%u_constraint=dlc_passed %d dlc_cost_mm %.3f min_clearance_mm %.1f\n", k + 1u, j + 1u,
+                       fc->dlc_ok && fc->dlc.passed, fc->dlc_ok ? fc->dlc.cost_mm : NAN, clearance_of(fc));
+            }
         }
         printf("x%u_dradius_dx_mm_per_m=%.3f\nx%u_dslip_dx_deg_per_m=%.5f\nx%u_dJ_dx_per_m=%.6f\n", k + 1u,
                slope(s, k, v_radius), k + 1u, slope(s, k, v_slip), k + 1u, slope(s, k, v_j));

@@ -127,7 +127,8 @@ $SO axles --dlc-constraint --pop 4 --max-gen 1 --seed 3 --dlc-budget 1000 --sens
   --out "$T/c" > "$T/c.txt" 2> "$T/c.err"; rc=$?
 if [ $rc = 0 ] && [ "$(key "$T/c.txt" dlc_constraint)" = 1 ] && [ "$(key "$T/c.txt" best_violation)" = 0 ] \
    && [ "$(key "$T/c.txt" ref_dlc_passed)" = 1 ] && [ "$(key "$T/c.txt" opt_constraint_dlc_passed)" = 1 ] \
-   && [ "$(key "$T/c.txt" constraint_dlc_params)" = "$(key "$T/c.txt" ref_dlc_params)" ]; then
+   && [ "$(key "$T/c.txt" constraint_dlc_params)" = "$(key "$T/c.txt" ref_dlc_params)" ] \
+   && [ "$(awk -F'[_=]' '/^x1_p[0-9]+=dx_m 0.0000 /{p=$2} /^x1_p[0-9]+_constraint=/{c[$2]=$0} END{print (p != "" && c[p] ~ /=dlc_passed 1 /)}' "$T/c.txt")" = 1 ]; then
   pass axles_dlc_constraint
 else
   fail axles_dlc_constraint "exit $rc: $(head -2 "$T/c.err")"
