@@ -1,6 +1,7 @@
 /* ms_dlc_search.c - the bounded lane-change search (see ms_dlc_search.h). */
 #include "ms_dlc_search.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,30 +46,25 @@ int ms_dlc_search(const ms_prob_dlc *d, const ms_ga_settings *s, uint32_t budget
             return -1;
         }
     const uint32_t n = dd.n_genes;
-    memcpy(out->genes, ms_ga_genes(&ga, 0), n * sizeof(double));
+    double ga_best[MS_DLC_GENES_MAX];
+    memcpy(ga_best, ms_ga_genes(&ga, 0), n * sizeof(double));
     out->ga_cost_mm = -ga.res[0].fitness;
     out->ga_generations = ga.generation;
     out->ga_evaluations = (uint32_t)ga.evaluations;
     out->ga_term = term;
-    out->cost_mm = out->ga_cost_mm;
-    bool enough = ga.res[0].violation == 0.0 && ga.res[0].fitness >= 0.0;
+    const double ga_fitness = ga.res[0].violation == 0.0 ? ga.res[0].fitness : -INFINITY;
     free(mem);
-    if (enough && dd.margin_mm > 0.0) {
-        /* a clean pass, but with the margin asked for? (as steeropt dlc decides) */
-        ms_dlc_result r;
-        const bool ok = ms_prob_dlc_simulate(&dd, out->genes, NULL, &r) == MS_DLC_OK;
-        enough = ok && r.cost.have_clearance && r.cost.min_clearance_mm >= dd.margin_mm;
-    }
-    out->evaluations = out->ga_evaluations;
-    if (!enough) {
-        double start[MS_DLC_GENES_MAX], cost;
-        memcpy(start, out->genes, n * sizeof(double));
-        const uint32_t left = budget - out->ga_evaluations;
-        out->polish_evaluations = ms_prob_dlc_polish(&dd, start, left, out->genes, &cost);
-        out->cost_mm = cost;
-        out->refined = true;
-        out->evaluations += out->polish_evaluations;
-    }
-    out->passed = out->cost_mm <= 0.0;
+    /* the pass is the replay's of the genes as saved (ms_prob_dlc_conclude); a GA pass's replay is the
+     * run the report shows, not one of the search's evaluations, but when it fails the refinement
+     * gets the budget less that replay */
+    const uint32_t left = budget - out->ga_evaluations - (ga_fitness >= 0.0 ? 1u : 0u);
+    ms_dlc_replay rep;
+    bool refined;
+    out->polish_evaluations = ms_prob_dlc_conclude(&dd, ga_best, ga_fitness, left, &rep, &refined);
+    out->refined = refined;
+    memcpy(out->genes, rep.genes, n * sizeof(double));
+    out->cost_mm = rep.res.cost_mm;
+    out->passed = rep.passed;
+    out->evaluations = out->ga_evaluations + out->polish_evaluations;
     return 0;
 }

@@ -9,7 +9,13 @@
  * spends at most a quarter of it (MS_DLC_SEARCH_GA_SHARE; the refinement is what reaches the
  * pass: the GA's best is a start, docs/optimiser.md), the refinement gets what is left.  Every
  * lane change is serial on the caller's thread, so searches of different configurations can
- * run in parallel and each gives the same result on any machine.
+ * run in parallel and each gives the same result on any machine.  A pass is decided on the final
+ * individual replayed exactly as it is saved and reported (ms_prob_dlc_replay: its genes printed with
+ * 2 decimals from the GA, 6 after the refinement, and read back, over the whole run): a GA pass whose
+ * replay is no pass goes on to the refinement; the refinement stops only at a point whose replay
+ * passes.  The replay of a GA pass is not one of `evaluations` (it is the run a report shows), but
+ * when it fails the refinement's share is one lane change less, so the lane changes simulated stay
+ * within the budget.
  */
 #ifndef MS_DLC_SEARCH_H
 #define MS_DLC_SEARCH_H
@@ -24,9 +30,9 @@
 #define MS_DLC_SEARCH_MIN_BUDGET 200u    /* a quarter of it is the GA's generation 0 and two more */
 
 typedef struct {
-    double genes[MS_DLC_GENES_MAX];   /* the final individual (d's layout) */
-    double cost_mm;                   /* its course cost (0 = a clean pass) */
-    bool passed;                      /* a clean pass: cost 0 (a margin asked for only steers the search) */
+    double genes[MS_DLC_GENES_MAX];   /* the final individual (d's layout), as saved */
+    double cost_mm;                   /* its replay's course cost */
+    bool passed;                      /* its replay is a clean pass: cost exactly 0 and min clearance >= d->margin_mm */
     double ga_cost_mm;                /* the GA's best */
     uint32_t ga_generations;
     uint32_t ga_evaluations;

@@ -13,7 +13,7 @@
 
 static const char *const verdict_color[3] = { "#1f77b4", "#2ca02c", "#d62728" }; /* unchecked, passed, failed */
 
-static int verdict(const ms_front_html_point *p) { return !p->checked ? 0 : (p->dlc->passed ? 1 : 2); }
+static int verdict(const ms_front_html_point *p) { return !p->checked ? 0 : (p->dlc_passed ? 1 : 2); }
 
 /* Text content and attribute values. */
 static void esc(FILE *f, const char *t)
@@ -342,7 +342,7 @@ static void table_row(FILE *f, uint32_t k, const ms_front_html_point *p)
     td_text(f, NULL, ms_report_wheel_name(p->turn->max_slip_wheel, wl, sizeof wl));
     if (p->checked) {
         const ms_dlc_result *r = p->dlc;
-        td_text(f, r->passed ? "pass" : "fail", r->passed ? "passed" : "failed");
+        td_text(f, p->dlc_passed ? "pass" : "fail", p->dlc_passed ? "passed" : "failed");
         td_num(f, r->cost_mm, 1);
         td_num(f, r->cost.have_clearance ? r->cost.min_clearance_mm : NAN, 1);
         td_text(f, NULL, r->lift_off ? ms_report_wheel_name(r->lift_off_wheel, wl, sizeof wl) : "none");
@@ -380,7 +380,7 @@ int ms_front_html_write(const char *path, const ms_front_html *h, char *err, siz
     uint32_t checked = 0, passed = 0;
     for (uint32_t i = 0; i < n; i++) {
         checked += ps.pts[i].checked;
-        passed += ps.pts[i].checked && ps.pts[i].dlc->passed;
+        passed += ps.pts[i].checked && ps.pts[i].dlc_passed;
     }
     uint32_t drawn_marks = 0;
     for (uint32_t m = 0; m < h->n_marks; m++)

@@ -35,6 +35,7 @@ typedef struct {
     const ms_turn_result *turn;       /* its full steady turn */
     const ms_trace *turn_trace;       /* with_traces only */
     bool checked;                     /* it has a lane-change verdict: */
+    bool dlc_passed;                  /* the verdict: that lane change is a clean pass with the margin asked for */
     const ms_dlc_result *dlc;         /* the searched function's whole lane change */
     const ms_trace *dlc_trace;        /* with_traces only */
     const ms_lane_params *lp;         /* the function (eq. 5.1) */

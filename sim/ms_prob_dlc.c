@@ -2,6 +2,8 @@
 #include "ms_prob_dlc.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const char *const gene_names[MS_DLC_GENES_MAX] = {"b1", "a1", "c1", "d1", "a2", "b2", "c2", "d2"};
@@ -260,53 +262,114 @@ void ms_prob_dlc_problem(ms_prob_dlc *d, ms_ga_problem *p)
                           .reset_gene = dlc_reset, .eval = dlc_eval, .station_stride = 3, .ctx = d };
 }
 
-/* objective of the polish (minimised; 0 = a clean pass with the margin); the course cost into *cost_mm;
- * a run the maneuver refuses or that broke off is worse than any */
-static double polish_objective(const ms_prob_dlc *d, double *x, unsigned *evals, double *cost_mm)
+void ms_prob_dlc_saved_genes(const ms_prob_dlc *d, const double *genes, int decimals, double *saved)
 {
-    for (unsigned k = 0; k < d->n_genes; k++)
-        x[k] = x[k] < d->lo[k] ? d->lo[k] : (x[k] > d->hi[k] ? d->hi[k] : x[k]);
-    ms_dlc_result res;
-    (*evals)++;
-    if (ms_prob_dlc_simulate(d, x, NULL, &res) != MS_DLC_OK) {
-        *cost_mm = 1e12;
-        return 1e12;
+    for (unsigned k = 0; k < d->n_genes; k++) {
+        char buf[64];
+        snprintf(buf, sizeof buf, "%.*f", decimals, genes[k]);
+        saved[k] = strtod(buf, NULL);
     }
-    *cost_mm = res.cost_mm;
-    double f = res.cost_mm;
+}
+
+bool ms_prob_dlc_replay(const ms_prob_dlc *d, const double *genes, int decimals, ms_trace *trace,
+                        ms_dlc_replay *out)
+{
+    memset(out->genes, 0, sizeof out->genes);
+    ms_prob_dlc_saved_genes(d, genes, decimals, out->genes);
+    ms_prob_dlc rd = *d;
+    rd.opts.stop_after_course = false; /* the whole run, as steersim dlc replays it */
+    out->status = ms_prob_dlc_simulate(&rd, out->genes, trace, &out->res);
+    out->passed = out->status == MS_DLC_OK && out->res.passed && out->res.cost_mm == 0.0 &&
+                  out->res.cost.have_clearance && out->res.cost.min_clearance_mm >= d->margin_mm;
+    return out->passed;
+}
+
+/* objective of the polish (minimised; 0 = a clean pass with the margin) from a lane change's status and
+ * result; a run the maneuver refuses or that broke off is worse than any */
+static double objective_of(const ms_prob_dlc *d, ms_dlc_status st, const ms_dlc_result *res)
+{
+    if (st != MS_DLC_OK)
+        return 1e12;
+    double f = res->cost_mm;
     if (d->margin_mm > 0.0) {
-        const double clear = res.cost.have_clearance ? res.cost.min_clearance_mm : -1e6;
+        const double clear = res->cost.have_clearance ? res->cost.min_clearance_mm : -1e6;
         if (clear < d->margin_mm)
             f += d->margin_mm - clear;
     }
     return f;
 }
 
-static double polish_cost(const ms_prob_dlc *d, double *x, unsigned *evals)
+/* The polish's state: its lane changes and the last replay (of the genes as saved). */
+typedef struct {
+    const ms_prob_dlc *d;
+    unsigned evals, max_evals;
+    bool have_rep;
+    ms_dlc_replay rep;
+} polish_run;
+
+/* the objective at x (clamped to d's bounds first), one lane change on d's options */
+static double polish_cost(polish_run *pr, double *x)
 {
-    double c;
-    return polish_objective(d, x, evals, &c);
+    const ms_prob_dlc *d = pr->d;
+    for (unsigned k = 0; k < d->n_genes; k++)
+        x[k] = x[k] < d->lo[k] ? d->lo[k] : (x[k] > d->hi[k] ? d->hi[k] : x[k]);
+    ms_dlc_result res;
+    pr->evals++;
+    const ms_dlc_status st = ms_prob_dlc_simulate(d, x, NULL, &res);
+    return objective_of(d, st, &res);
 }
 
-unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned max_evals, double *out,
-                            double *cost_mm)
+/* x's saved form replayed (one lane change) into pr->rep; the replay's objective, 0 only for a pass */
+static double polish_replay(polish_run *pr, const double *x)
+{
+    pr->evals++;
+    pr->have_rep = true;
+    if (ms_prob_dlc_replay(pr->d, x, MS_DLC_POLISH_DECIMALS, NULL, &pr->rep))
+        return 0.0;
+    const double f = objective_of(pr->d, pr->rep.status, &pr->rep.res);
+    /* cost 0 with the margin but no pass (the course not completed): no better than a refused run */
+    return f > 0.0 ? f : 1e12;
+}
+
+/* Would the search stop at x with objective *f?  An objective of 0 is only believed when x's replay as
+ * saved passes; otherwise *f becomes the replay's objective and the search goes on.  Without room for
+ * both this replay and the final one the final replay decides. */
+static bool polish_stop(polish_run *pr, const double *x, double *f)
+{
+    if (*f > 0.0)
+        return false;
+    if (pr->evals + 2 > pr->max_evals)
+        return true;
+    if (pr->have_rep && pr->rep.passed) {
+        /* the point already replayed (only a pass ends the search with an objective of 0) */
+        double saved[MS_DLC_GENES_MAX];
+        ms_prob_dlc_saved_genes(pr->d, x, MS_DLC_POLISH_DECIMALS, saved);
+        if (memcmp(saved, pr->rep.genes, pr->d->n_genes * sizeof saved[0]) == 0)
+            return true;
+    }
+    *f = polish_replay(pr, x);
+    return *f <= 0.0;
+}
+
+unsigned ms_prob_dlc_polish_replay(const ms_prob_dlc *d, const double *start, unsigned max_evals,
+                                   ms_dlc_replay *rep)
 {
     enum { NMAX = MS_DLC_GENES_MAX, ITER_MAX = 600 };
     const unsigned n = d->n_genes;
     double x[NMAX + 1][NMAX], f[NMAX + 1], best[NMAX];
-    unsigned evals = 0;
-    const unsigned budget = max_evals ? max_evals - 1 : 0; /* one kept for the final re-run */
+    polish_run pr = { .d = d, .max_evals = max_evals };
+    const unsigned budget = max_evals ? max_evals - 1 : 0; /* one kept for the final replay */
     memcpy(best, start, n * sizeof best[0]);
-    double fbest = polish_cost(d, best, &evals);
-    for (unsigned rs = 0; fbest > 0.0 && evals + n + 2 <= budget; rs++) {
+    double fbest = polish_cost(&pr, best);
+    for (unsigned rs = 0; !polish_stop(&pr, best, &fbest) && pr.evals + n + 2 <= budget; rs++) {
         const double step = (rs % 2) ? 0.05 : 0.2;
         for (unsigned i = 0; i <= n; i++) {
             memcpy(x[i], best, n * sizeof best[0]);
             if (i)
                 x[i][i - 1] += x[i][i - 1] + step <= d->hi[i - 1] ? step : -step;
-            f[i] = i ? polish_cost(d, x[i], &evals) : fbest;
+            f[i] = i ? polish_cost(&pr, x[i]) : fbest;
         }
-        for (unsigned it = 0; it < ITER_MAX && evals + 2 <= budget; it++) {
+        for (unsigned it = 0; it < ITER_MAX && pr.evals + 2 <= budget; it++) {
             /* insertion sort: best first */
             for (unsigned i = 1; i <= n; i++)
                 for (unsigned j = i; j > 0 && f[j] < f[j - 1]; j--) {
@@ -318,20 +381,23 @@ unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned 
                     memcpy(x[j], x[j - 1], sizeof tx);
                     memcpy(x[j - 1], tx, sizeof tx);
                 }
-            if (f[0] <= 0.0)
-                break;
+            if (f[0] <= 0.0) {
+                if (polish_stop(&pr, x[0], &f[0]))
+                    break;
+                continue; /* its replay failed: sort again with its replay's objective */
+            }
             double cen[NMAX] = {0}, xr[NMAX];
             for (unsigned i = 0; i < n; i++)
                 for (unsigned k = 0; k < n; k++)
                     cen[k] += x[i][k] / n;
             for (unsigned k = 0; k < n; k++)
                 xr[k] = cen[k] + (cen[k] - x[n][k]);
-            const double fr = polish_cost(d, xr, &evals);
+            const double fr = polish_cost(&pr, xr);
             if (fr < f[0]) {
                 double xe[NMAX];
                 for (unsigned k = 0; k < n; k++)
                     xe[k] = cen[k] + 2.0 * (cen[k] - x[n][k]);
-                const double fe = polish_cost(d, xe, &evals);
+                const double fe = polish_cost(&pr, xe);
                 memcpy(x[n], fe < fr ? xe : xr, sizeof xe);
                 f[n] = fe < fr ? fe : fr;
             } else if (fr < f[n - 1]) {
@@ -341,15 +407,15 @@ unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned 
                 double xc[NMAX];
                 for (unsigned k = 0; k < n; k++)
                     xc[k] = cen[k] + 0.5 * (x[n][k] - cen[k]);
-                const double fc = polish_cost(d, xc, &evals);
+                const double fc = polish_cost(&pr, xc);
                 if (fc < f[n]) {
                     memcpy(x[n], xc, sizeof xc);
                     f[n] = fc;
                 } else {
-                    for (unsigned i = 1; i <= n && evals < budget; i++) {
+                    for (unsigned i = 1; i <= n && pr.evals < budget; i++) {
                         for (unsigned k = 0; k < n; k++)
                             x[i][k] = x[0][k] + 0.5 * (x[i][k] - x[0][k]);
-                        f[i] = polish_cost(d, x[i], &evals);
+                        f[i] = polish_cost(&pr, x[i]);
                     }
                 }
             }
@@ -360,9 +426,37 @@ unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned 
                 memcpy(best, x[i], n * sizeof best[0]);
             }
     }
-    /* the printed 6 decimals are what a user re-runs: report the cost of exactly those */
-    for (unsigned k = 0; k < n; k++)
-        out[k] = round(best[k] * 1e6) / 1e6;
-    (void)polish_objective(d, out, &evals, cost_mm);
-    return evals;
+    /* the printed 6 decimals are what a user re-runs: the verdict is their replay's (the last replay
+     * when it was of exactly these genes) */
+    double saved[NMAX];
+    ms_prob_dlc_saved_genes(d, best, MS_DLC_POLISH_DECIMALS, saved);
+    if (!pr.have_rep || memcmp(saved, pr.rep.genes, n * sizeof saved[0]) != 0)
+        (void)polish_replay(&pr, best);
+    *rep = pr.rep;
+    return pr.evals;
+}
+
+unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned max_evals, double *out,
+                            double *cost_mm)
+{
+    ms_dlc_replay rep;
+    const unsigned e = ms_prob_dlc_polish_replay(d, start, max_evals, &rep);
+    memcpy(out, rep.genes, d->n_genes * sizeof out[0]);
+    *cost_mm = rep.status == MS_DLC_OK ? rep.res.cost_mm : 1e12;
+    return e;
+}
+
+unsigned ms_prob_dlc_conclude(const ms_prob_dlc *d, const double *ga_best, double ga_fitness,
+                              unsigned polish_budget, ms_dlc_replay *rep, bool *refined)
+{
+    *refined = false;
+    if (ga_fitness >= 0.0 && ms_prob_dlc_replay(d, ga_best, MS_DLC_GRID_DECIMALS, NULL, rep))
+        return 0;
+    if (polish_budget == 0) {
+        if (ga_fitness < 0.0)
+            (void)ms_prob_dlc_replay(d, ga_best, MS_DLC_GRID_DECIMALS, NULL, rep);
+        return 0;
+    }
+    *refined = true;
+    return ms_prob_dlc_polish_replay(d, ga_best, polish_budget, rep);
 }

@@ -117,14 +117,54 @@ ms_dlc_status ms_prob_dlc_simulate(const ms_prob_dlc *d, const double *genes, ms
 /* steeropt dlc's default budget of the refinement after a GA that ends without a clean pass. */
 #define MS_DLC_POLISH_DEFAULT 5000u
 
+/* Decimals of the genes as every report prints and saves them: the GA's 0.01 grid, the refinement's
+ * 1e-6 (best_params.txt, polished_params.txt, a front point's dlc_params.txt, strategies.csv). */
+#define MS_DLC_GRID_DECIMALS 2
+#define MS_DLC_POLISH_DECIMALS 6
+
+/* A final individual replayed exactly as it is saved and reported: what decides a pass. */
+typedef struct {
+    double genes[MS_DLC_GENES_MAX];   /* the genes as saved (printed with their decimals, read back) */
+    ms_dlc_status status;             /* of the replay */
+    ms_dlc_result res;                /* the whole lane change of those genes (steersim dlc --params) */
+    bool passed;                      /* status ok, res.passed (cost exactly 0, the course completed) and
+                                         a min clearance >= d->margin_mm */
+} ms_dlc_replay;
+
+/* genes (d->n_genes) as a file holding them with `decimals` (0..9) decimals reads them back: each
+ * printed with %.*f and read with strtod, so a replay from the printed text is bit-identical. */
+void ms_prob_dlc_saved_genes(const ms_prob_dlc *d, const double *genes, int decimals, double *saved);
+
+/* Replay genes as saved with `decimals` decimals over the whole run (d's options with
+ * stop_after_course off, as `steersim dlc --angles ... --params ...` runs it; trace may be NULL)
+ * into *out; returns out->passed. */
+bool ms_prob_dlc_replay(const ms_prob_dlc *d, const double *genes, int decimals, ms_trace *trace,
+                        ms_dlc_replay *out);
+
 /* Nelder-Mead polish from start (d->n_genes genes), off the 0.01 grid: simplex steps 0.2 then 0.05
  * (deg / s) alternating over restarts from the best point, each restart at most 600 iterations,
  * genes clamped to d's bounds; minimises cost + max(0, margin_mm - min clearance) (the cost alone
- * when d->margin_mm is 0) and stops at 0 (the first clean pass with that margin) or after max_evals
- * lane changes.  The result is rounded to 1e-6 and re-run, so *cost_mm (the course cost) is what
- * `steersim dlc --params` gives for out printed with 6 decimals.  Serial and deterministic.
- * Returns the evaluations used (<= max_evals, >= 1). */
+ * when d->margin_mm is 0) on d's options and stops at the first point whose objective is 0 and whose
+ * replay as saved (ms_prob_dlc_replay, MS_DLC_POLISH_DECIMALS) passes, or after max_evals lane
+ * changes (the replays counted).  A point whose objective is 0 but whose replay is no pass takes the
+ * replay's objective (> 0) and the search goes on.  The final individual's replay into *rep (its
+ * genes as saved; rep->passed the verdict).  Serial and deterministic.  Returns the lane changes
+ * used (<= max_evals, >= 1; max_evals >= 2 leaves room for the final replay). */
+unsigned ms_prob_dlc_polish_replay(const ms_prob_dlc *d, const double *start, unsigned max_evals,
+                                   ms_dlc_replay *rep);
+
+/* ms_prob_dlc_polish_replay with the final genes (as saved) in out and the replay's course cost in
+ * *cost_mm (1e12 when the replay did not complete); cost 0 is a pass only without a margin. */
 unsigned ms_prob_dlc_polish(const ms_prob_dlc *d, const double *start, unsigned max_evals, double *out,
                             double *cost_mm);
+
+/* After the lane-change GA: its best (ga_best, on the grid; ga_fitness its fitness) replayed as saved
+ * (MS_DLC_GRID_DECIMALS) when the GA calls it a clean pass (fitness >= 0); when that replay is no pass
+ * (with d->margin_mm) and polish_budget > 0, the refinement from it with polish_budget lane changes.
+ * *rep is the final individual's replay (rep->passed the verdict), *refined whether the refinement
+ * ran, the return value the refinement's lane changes (0 without it; the GA's replay is not one of
+ * them).  Without a GA pass and without a refinement the GA's best is replayed too. */
+unsigned ms_prob_dlc_conclude(const ms_prob_dlc *d, const double *ga_best, double ga_fitness,
+                              unsigned polish_budget, ms_dlc_replay *rep, bool *refined);
 
 #endif

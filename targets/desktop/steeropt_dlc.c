@@ -72,37 +72,42 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     dlc_app *da = a->ctx;
     const double *ga_best = ms_ga_genes(ga, 0);
     const double ga_cost = -ga->res[0].fitness;
-    const int ga_passed = ga->res[0].fitness >= 0.0;
     ms_lane_params lp;
     double arr[MS_LANE_N_PARAMS];
     ms_prob_dlc_params(&da->d, ga_best, &lp);
     ms_lane_params_to_array(&lp, arr);
+    /* Passed means the parameters as printed and saved pass when replayed (ms_prob_dlc_conclude): a GA
+     * pass is replayed first.  The GA (the thesis's, on its 0.01 grid, reset mutation) has no small
+     * steps; the pass region of the open loop is thinner than its grid.  A run it ends without a clean
+     * pass goes on from its best with the bounded Nelder-Mead refinement, which also ends at the first
+     * clean pass of its replay (docs/optimiser.md). */
+    ms_dlc_replay rep;
+    bool refined_b;
+    const unsigned pe = ms_prob_dlc_conclude(&da->d, ga_best, ga->res[0].fitness, da->polish, &rep, &refined_b);
+    const int refined = refined_b ? 1 : 0;
+    /* the GA's best as printed, replayed: only when the GA called it a clean pass */
+    const int ga_replayed = ga->res[0].fitness >= 0.0;
+    ms_dlc_replay ga_rep;
+    if (ga_replayed && refined)
+        (void)ms_prob_dlc_replay(&da->d, ga_best, MS_DLC_GRID_DECIMALS, NULL, &ga_rep);
+    else if (ga_replayed)
+        ga_rep = rep;
+    const int ga_passed = ga_replayed && ga_rep.status == MS_DLC_OK && ga_rep.res.passed;
     printf("ga_cost_mm=%.3f\nga_passed=%d\n", ga_cost, ga_passed);
     print_params("ga_best_params", arr, 2);
-    int ga_enough = ga_passed;
-    if (ga_passed && da->d.margin_mm > 0.0) {
-        /* a clean pass, but with the margin asked for? */
-        ms_dlc_result gr;
-        const int ok = ms_prob_dlc_simulate(&da->d, ga_best, NULL, &gr) == MS_DLC_OK;
-        const double gc = ok && gr.cost.have_clearance ? gr.cost.min_clearance_mm : -1e6;
-        printf("ga_min_clearance_mm=%.1f\n", gc);
-        ga_enough = gc >= da->d.margin_mm;
-    }
-    /* The GA (the thesis's, on its 0.01 grid, reset mutation) has no small steps; the pass region of
-     * the open loop is thinner than its grid.  A run it ends without a clean pass goes on from its best
-     * with the bounded Nelder-Mead refinement, which also ends at the first clean pass (docs/optimiser.md). */
+    if (ga_passed && da->d.margin_mm > 0.0)
+        printf("ga_min_clearance_mm=%.1f\n", ga_rep.res.cost.have_clearance ? ga_rep.res.cost.min_clearance_mm : -1e6);
     double final_genes[MS_DLC_GENES_MAX];
-    memcpy(final_genes, ga_best, da->d.n_genes * sizeof final_genes[0]);
-    int refined = 0, rc = 0;
+    memcpy(final_genes, rep.genes, da->d.n_genes * sizeof final_genes[0]);
+    int rc = 0;
     char path[PATH_CAP], err[256];
-    if (da->polish && !ga_enough) {
-        double pc;
-        const unsigned pe = ms_prob_dlc_polish(&da->d, ga_best, da->polish, final_genes, &pc);
+    if (refined) {
+        const double pc = rep.res.cost_mm; /* of the part simulated when the run broke off */
         ms_lane_params pl;
         ms_prob_dlc_params(&da->d, final_genes, &pl);
         double pa[MS_LANE_N_PARAMS];
         ms_lane_params_to_array(&pl, pa);
-        printf("polish_evaluations=%u\npolished_cost_mm=%.3f\npolished_passed=%d\n", pe, pc, pc <= 0.0 ? 1 : 0);
+        printf("polish_evaluations=%u\npolished_cost_mm=%.3f\npolished_passed=%d\n", pe, pc, rep.passed ? 1 : 0);
         print_params("polished_params", pa, 6);
         if (path_in(path, sizeof path, dir, "polished_params.txt"))
             return -1;
@@ -112,9 +117,8 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
         if (write_params_file(path, cm, pa, 6))
             rc = -1;
         printf("polished_params_file=%s\n", path);
-        refined = 1;
     }
-    const int dec = refined ? 6 : 2;
+    const int dec = refined ? MS_DLC_POLISH_DECIMALS : MS_DLC_GRID_DECIMALS;
     ms_prob_dlc_params(&da->d, final_genes, &lp);
     ms_lane_params_to_array(&lp, arr);
     printf("refined=%d\n", refined);
@@ -136,12 +140,13 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
         return -1;
     ms_trace tr;
     ms_trace_init(&tr, buf, cap, 0.01, 4);
-    ms_dlc_result r;
-    ms_prob_dlc rep = da->d;
-    rep.opts.stop_after_course = false; /* the report shows the whole run */
-    const ms_dlc_status st = ms_prob_dlc_simulate(&rep, final_genes, &tr, &r);
-    printf("dlc_status=%s\ncost_mm=%.3f\n", ms_dlc_status_name(st), r.cost_mm);
-    ms_report_dlc(stdout, &rep.opts, &lp, &r);
+    ms_dlc_replay shown; /* the verdict's run again, with its trace: the whole run of the saved genes */
+    (void)ms_prob_dlc_replay(&da->d, final_genes, dec, &tr, &shown);
+    const ms_dlc_result r = shown.res;
+    printf("dlc_status=%s\ncost_mm=%.3f\n", ms_dlc_status_name(shown.status), r.cost_mm);
+    ms_dlc_opts ro = da->d.opts;
+    ro.stop_after_course = false; /* the report shows the whole run */
+    ms_report_dlc(stdout, &ro, &lp, &r);
     printf("\n");
     if (path_in(path, sizeof path, dir, "best_params.txt")) {
         free(buf);

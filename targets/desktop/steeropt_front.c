@@ -636,7 +636,7 @@ static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, 
                   parse_uint(w[5], &gg) || parse_uint(w[6], &ge) || !ms_ga_termination_parse(w[7], &res.ga_term) ||
                   parse_hex(w[8], &res.ga_cost_mm) || parse_uint(w[9], &refined) || refined > 1 ||
                   parse_uint(w[10], &pe) || parse_uint(w[11], &ng) || ng != MS_DLC_GENES_MAX ||
-                  ev != ge + pe || ev > fs->dlc_budget || (passed == 1) != (res.cost_mm <= 0.0) ||
+                  ev != ge + pe || ev > fs->dlc_budget || (passed == 1 && res.cost_mm != 0.0) ||
                   (refined == 0 && pe != 0);
             for (unsigned j = 0; j < MS_DLC_GENES_MAX && !bad; j++)
                 bad = parse_hex(w[12 + j], &res.genes[j]);
@@ -766,16 +766,19 @@ static int view_point(void *ctx, uint32_t i, int with_traces, ms_front_html_poin
     ms_prob_dlc d;
     if (point_dlc(fs, i, &d))
         return -1;
-    d.opts.stop_after_course = false; /* the report shows the whole run, as steeropt dlc's */
-    ms_prob_dlc_params(&d, r->genes, &pv->lp);
     if (with_traces)
         ms_trace_reset(&pv->dlc_tr);
-    ms_prob_dlc_simulate(&d, r->genes, with_traces ? &pv->dlc_tr : NULL, &pv->dlc);
+    /* the whole run of the genes as dlc_params.txt holds them (the search's verdict, replayed) */
+    const int dec = r->refined ? MS_DLC_POLISH_DECIMALS : MS_DLC_GRID_DECIMALS;
+    ms_dlc_replay rep;
+    out->dlc_passed = ms_prob_dlc_replay(&d, r->genes, dec, with_traces ? &pv->dlc_tr : NULL, &rep);
+    pv->dlc = rep.res;
+    ms_prob_dlc_params(&d, rep.genes, &pv->lp);
     out->checked = true;
     out->dlc = &pv->dlc;
     out->dlc_trace = with_traces ? &pv->dlc_tr : NULL;
     out->lp = &pv->lp;
-    out->param_decimals = r->refined ? 6 : 2;
+    out->param_decimals = dec;
     out->dlc_evaluations = r->evaluations;
     return 0;
 }
@@ -841,7 +844,7 @@ static int write_point_files(const front_study *fs, uint32_t i, const ms_front_h
     double v[MS_LANE_N_PARAMS];
     ms_lane_params_to_array(p->lp, v);
     fprintf(af.f, "# eq. 5.1 parameters a1,b1,c1,d1,a2,b2,c2,d2 (steersim dlc --params); cost %.3f mm, %s\n",
-            p->dlc->cost_mm, p->dlc->passed ? "passed" : "not passed");
+            p->dlc->cost_mm, p->dlc_passed ? "passed" : "not passed");
     for (int k = 0; k < MS_LANE_N_PARAMS; k++)
         fprintf(af.f, "%.*f%s", p->param_decimals, v[k], k + 1 < MS_LANE_N_PARAMS ? "," : "\n");
     return ms_atomic_commit(&af);
@@ -929,7 +932,7 @@ static int report(front_study *fs, const char *dir)
             pts[i].dlc = &dlcs[i];
             pts[i].lp = &lps[i];
             n_checked++;
-            n_passed += dlcs[i].passed ? 1u : 0u;
+            n_passed += pts[i].dlc_passed ? 1u : 0u;
         }
     }
     const ms_ga_settings *s = &a->set;
@@ -977,7 +980,7 @@ static int report(front_study *fs, const char *dir)
         if (!p->checked)
             continue;
         const ms_dlc_result *r = p->dlc;
-        printf("front_%u_passed=%d\nfront_%u_cost_mm=%.3f\nfront_%u_min_clearance_mm=%.1f\n", k, r->passed ? 1 : 0, k,
+        printf("front_%u_passed=%d\nfront_%u_cost_mm=%.3f\nfront_%u_min_clearance_mm=%.1f\n", k, p->dlc_passed ? 1 : 0, k,
                r->cost_mm, k, r->cost.have_clearance ? r->cost.min_clearance_mm : NAN);
         printf("front_%u_lift_off=%d\nfront_%u_lift_off_wheel=%s\n", k, r->lift_off ? 1 : 0, k,
                ms_report_wheel_name(r->lift_off ? r->lift_off_wheel : -1, wl, sizeof wl));
@@ -1011,7 +1014,7 @@ static int report(front_study *fs, const char *dir)
                     const ms_dlc_result *r = p->dlc;
                     double v[MS_LANE_N_PARAMS];
                     ms_lane_params_to_array(p->lp, v);
-                    fprintf(af.f, ",1,%d,%.3f,%.1f,%d,%s,%.2f,%.4f,%.3f,%.3f,%.1f,%.3f,%u", r->passed ? 1 : 0, r->cost_mm,
+                    fprintf(af.f, ",1,%d,%.3f,%.1f,%d,%s,%.2f,%.4f,%.3f,%.3f,%.1f,%.3f,%u", p->dlc_passed ? 1 : 0, r->cost_mm,
                             r->cost.have_clearance ? r->cost.min_clearance_mm : NAN, r->lift_off ? 1 : 0,
                             ms_report_wheel_name(r->lift_off ? r->lift_off_wheel : -1, wl, sizeof wl), r->max_steer_pct,
                             r->max_lat_acc_g, r->max_yaw_rate_dps, r->max_roll_deg, r->min_fz_n, r->max_slip_deg,
@@ -1094,7 +1097,7 @@ static int report(front_study *fs, const char *dir)
                  p->angles_deg[7]);
         printf("%3u %10.1f %9.3f  %-45s", i + 1u, p->radius_mm, p->max_slip_deg, ang);
         if (p->checked)
-            printf(" %6s %9.1f %6s\n", p->dlc->passed ? "pass" : "FAIL",
+            printf(" %6s %9.1f %6s\n", p->dlc_passed ? "pass" : "FAIL",
                    p->dlc->cost.have_clearance ? p->dlc->cost.min_clearance_mm : NAN,
                    ms_report_wheel_name(p->dlc->lift_off ? p->dlc->lift_off_wheel : -1, wl, sizeof wl));
         else

@@ -167,16 +167,13 @@ static int run_strategy(strat_run *s, int k)
         if (run_quiet(&set, &p, &s->pool, &run))
             return 1;
         f->ga_evals = run.evaluations;
-        memcpy(f->genes, run.genes, sizeof f->genes);
-        if (run.best.fitness < 0.0 && s->polish) {
-            double pc;
-            double out[MS_DLC_GENES_MAX];
-            f->polish_evals = ms_prob_dlc_polish(&d, run.genes, (unsigned)s->polish, out, &pc);
-            memcpy(f->genes, out, sizeof f->genes);
-            f->refined = 1;
-        }
+        /* a pass is the replay's of the parameters as strategies.csv holds them (ms_prob_dlc_conclude) */
+        ms_dlc_replay rep;
+        bool refined;
+        f->polish_evals = ms_prob_dlc_conclude(&d, run.genes, run.best.fitness, (unsigned)s->polish, &rep, &refined);
+        f->refined = refined;
+        memcpy(f->genes, rep.genes, sizeof f->genes);
         ms_prob_dlc_params(&d, f->genes, &f->lp);
-        d.opts.stop_after_course = false;
     }
     /* the whole run, recorded for the yaw-rate reference */
     const size_t cap = (size_t)(o.duration_s / 0.01) + 8u;

@@ -143,7 +143,9 @@ static int sweep_bias(sweep *s, int b)
         if (run_quiet(&ds, &pd, &s->pool, &run))
             return 1;
         s->cost[b] = -run.best.fitness;
-        s->passed[b] = run.best.fitness >= 0.0;
+        /* a pass is its replay's: the GA's best on its grid over the whole run (ms_prob_dlc_replay) */
+        ms_dlc_replay rep;
+        s->passed[b] = run.best.fitness >= 0.0 && ms_prob_dlc_replay(&d, run.genes, MS_DLC_GRID_DECIMALS, NULL, &rep);
     }
     s->done[b] = 1;
     if (!s->c.quiet)

@@ -1,6 +1,7 @@
 /* test_ga_problems.c - the turning, lane-change and calibration problems' rules
  * (no simulation: hooks, limits, fitness formula) and the configuration file. */
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -293,6 +294,83 @@ static void test_dlc_polish_margin(void)
     MS_CHECK_MSG(r.passed && r.cost.min_clearance_mm >= margin, "clearance %.2f mm", r.cost.min_clearance_mm);
 }
 
+/* A point on the edge of the pass region: from the example (a clean pass) along gene k (sign dir)
+ * to the first failing step, then bisected until the two sides are 1e-9 apart; the passing side into
+ * x.  false if no failing step within 3 deg / s. */
+static bool edge_point(const ms_prob_dlc *d, const double *start, unsigned k, double dir, double *x)
+{
+    double t_lo = 0.0, t_hi = 0.05;
+    ms_dlc_result r;
+    memcpy(x, start, d->n_genes * sizeof x[0]);
+    for (;; t_hi *= 2.0) {
+        if (t_hi > 3.0)
+            return false;
+        x[k] = start[k] + dir * t_hi;
+        if (ms_prob_dlc_simulate(d, x, NULL, &r) != MS_DLC_OK || r.cost_mm > 0.0)
+            break;
+        t_lo = t_hi;
+    }
+    while (t_hi - t_lo > 1e-9) {
+        const double t = 0.5 * (t_lo + t_hi);
+        x[k] = start[k] + dir * t;
+        const bool pass = ms_prob_dlc_simulate(d, x, NULL, &r) == MS_DLC_OK && r.cost_mm == 0.0;
+        *(pass ? &t_lo : &t_hi) = t;
+    }
+    x[k] = start[k] + dir * t_lo;
+    return true;
+}
+
+/* "Passed" is the replay's of the final individual as it is printed and saved: a point whose course
+ * cost is 0 but whose genes printed with 6 decimals (polished_params.txt) do not pass is no pass, and
+ * the refinement started there goes on until what it prints passes when read back. */
+static void test_dlc_pass_is_the_saved_replay(void)
+{
+    ms_dlc_opts o;
+    ms_dlc_opts_default(&o);
+    o.stop_after_course = true;
+    double lo, hi;
+    ms_prob_dlc_b1_range(&o, &lo, &hi);
+    ms_prob_dlc d;
+    MS_CHECK(ms_prob_dlc_init_ex(&d, &ms_vehicle_ref8x8, &o, NULL, 3.25, true, lo, hi, NULL));
+    const ms_lane_params ex = ms_lane_params_example;
+    const double start[8] = { ex.b1, ex.a1, ex.c1, ex.d1, ex.a2, ex.b2, ex.c2, ex.d2 };
+    /* an edge point whose 6-decimal form falls on the failing side (about one direction in two) */
+    double x[8];
+    ms_dlc_replay rep;
+    unsigned k = 1, found = 0;
+    for (; k < 16 && !found; k++)
+        found = edge_point(&d, start, k % 8, k < 8 ? 1.0 : -1.0, x) &&
+                !ms_prob_dlc_replay(&d, x, MS_DLC_POLISH_DECIMALS, NULL, &rep);
+    MS_CHECK_MSG(found, "no edge point whose 6-decimal replay fails");
+    if (!found)
+        return;
+    ms_dlc_result r;
+    MS_CHECK_EQ_INT(ms_prob_dlc_simulate(&d, x, NULL, &r), MS_DLC_OK);
+    MS_CHECK_NEAR(r.cost_mm, 0.0, 0);   /* unrounded: a clean pass on the search's run */
+    printf("# edge point along gene %u: course cost %.3g mm unrounded, %.3g mm as printed (%s)\n", (k - 1) % 8,
+           r.cost_mm, rep.res.cost_mm, ms_dlc_status_name(rep.status));
+    MS_CHECK(!rep.passed && !(rep.status == MS_DLC_OK && rep.res.passed));
+    /* the refinement from it does not stop there: it ends at a point whose printed form passes */
+    double out[8], cost = -1.0;
+    const unsigned e = ms_prob_dlc_polish(&d, x, 300, out, &cost);
+    printf("# refinement from it: %u lane changes, cost %.3f mm\n", e, cost);
+    MS_CHECK(e > 2 && e <= 300);
+    MS_CHECK_NEAR(cost, 0.0, 0);
+    char buf[8][32];
+    double back[8];
+    for (unsigned i = 0; i < 8; i++) {
+        snprintf(buf[i], sizeof buf[i], "%.6f", out[i]);
+        back[i] = strtod(buf[i], NULL);
+        MS_CHECK(back[i] == out[i]);
+    }
+    ms_lane_params lp;
+    ms_prob_dlc_params(&d, back, &lp);
+    ms_dlc_opts whole = o;
+    whole.stop_after_course = false;   /* as steersim dlc --params replays it */
+    MS_CHECK_EQ_INT(ms_dlc_run_local(&ms_vehicle_ref8x8, &whole, &lp, NULL, NULL, &r), MS_DLC_OK);
+    MS_CHECK(r.passed && r.cost_mm == 0.0);
+}
+
 /* METHOD.md 1.1 and 1.2: the two configurations and their eight published figures. */
 static void test_calib_targets_and_apply(void)
 {
@@ -413,6 +491,7 @@ int main(void)
     MS_RUN(test_dlc_free_b1_wide_rules);
     MS_RUN(test_dlc_b1_range_from_course);
     MS_RUN(test_dlc_polish_margin);
+    MS_RUN(test_dlc_pass_is_the_saved_replay);
     MS_RUN(test_calib_targets_and_apply);
     MS_RUN(test_builtin_vehicle_is_the_calibration);
     MS_RUN(test_cfgfile_roundtrip_and_errors);
