@@ -86,17 +86,22 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     const unsigned pe = ms_prob_dlc_conclude(&da->d, ga_best, ga->res[0].fitness, da->polish, &rep, &refined_b);
     const int refined = refined_b ? 1 : 0;
     /* the GA's best as printed, replayed: only when the GA called it a clean pass */
-    const int ga_replayed = ga->res[0].fitness >= 0.0;
-    ms_dlc_replay ga_rep;
-    if (ga_replayed && refined)
-        (void)ms_prob_dlc_replay(&da->d, ga_best, MS_DLC_GRID_DECIMALS, NULL, &ga_rep);
-    else if (ga_replayed)
-        ga_rep = rep;
-    const int ga_passed = ga_replayed && ga_rep.status == MS_DLC_OK && ga_rep.res.passed;
+    int ga_passed = 0;
+    double ga_clear = -1e6;
+    if (ga->res[0].fitness >= 0.0) {
+        ms_dlc_replay ga_rep;
+        if (refined)
+            (void)ms_prob_dlc_replay(&da->d, ga_best, MS_DLC_GRID_DECIMALS, NULL, &ga_rep);
+        else
+            ga_rep = rep;
+        ga_passed = ga_rep.status == MS_DLC_OK && ga_rep.res.passed;
+        if (ga_rep.res.cost.have_clearance)
+            ga_clear = ga_rep.res.cost.min_clearance_mm;
+    }
     printf("ga_cost_mm=%.3f\nga_passed=%d\n", ga_cost, ga_passed);
     print_params("ga_best_params", arr, 2);
     if (ga_passed && da->d.margin_mm > 0.0)
-        printf("ga_min_clearance_mm=%.1f\n", ga_rep.res.cost.have_clearance ? ga_rep.res.cost.min_clearance_mm : -1e6);
+        printf("ga_min_clearance_mm=%.1f\n", ga_clear);
     double final_genes[MS_DLC_GENES_MAX];
     memcpy(final_genes, rep.genes, da->d.n_genes * sizeof final_genes[0]);
     int rc = 0;
