@@ -24,6 +24,7 @@
 #include "ms_cfgfile.h"
 #include "ms_dlc.h"
 #include "ms_dlc_search.h"
+#include "ms_front_checks.h"
 #include "ms_front_html.h"
 #include "ms_nsga2.h"
 #include "ms_nsga2_ckpt.h"
@@ -33,6 +34,7 @@
 #include "ms_report.h"
 #include "ms_shard.h"
 #include "ms_svg.h"
+#include "ms_sweep_csv.h"
 #include "ms_textfile.h"
 #include "ms_turn.h"
 #include "steeropt.h"
@@ -44,18 +46,12 @@
 #define FRONT_HV_REF_RADIUS_MM 8000.0
 #define FRONT_HV_REF_SLIP_DEG 6.0
 #define FRONT_MARKS_MAX 24u
-#define FRONT_CHECKS_MAGIC "multisteer-front-checks"
-#define FRONT_CHECKS_VERSION 2
 
 typedef struct {
     double b1, genes[MS_TURN_GENES];
     double radius_mm, max_slip_deg;   /* from its turn (NaN when it failed) */
 } sweep_mark;
 
-typedef struct {
-    int done;
-    ms_dlc_search_result r;
-} point_check;
 
 typedef struct {
     common_opts c;
@@ -82,7 +78,7 @@ typedef struct {
     /* the front and its checks */
     uint32_t n_front;
     uint32_t *slot;                   /* population slots of the points, by radius */
-    point_check *chk;
+    ms_front_check *chk;
     uint32_t *todo, n_todo, n_done_now;
     uint64_t front_hash;              /* FNV-1a of checkpoint.txt: what the checks were made for */
     pthread_mutex_t mu;
@@ -171,55 +167,24 @@ static int refuse_ga_only(const ms_ga_settings *s)
 
 /* ---- the sweep's configurations -------------------------------------------------------- */
 
-/* sweep.csv of steeropt sweep: b1 and the eight angles of every row (the figures are recomputed). */
+/* sweep.csv of steeropt sweep: b1 and the eight angles of every row (sim/ms_sweep_csv.h; the figures
+ * are recomputed). */
 static int load_sweep(front_study *fs, const char *path)
 {
-    char err[600];
-    char *text = ms_read_text_file(path, err, sizeof err);
-    if (!text) {
+    char err[800];
+    ms_sweep_config cf[FRONT_MARKS_MAX];
+    uint32_t n = 0;
+    fs->n_marks = 0;
+    if (ms_sweep_csv_read(path, &fs->pf.base, cf, FRONT_MARKS_MAX, &n, err, sizeof err)) {
         fprintf(stderr, "steeropt front: --sweep %s\n", err);
         return USAGE_ERR;
     }
-    const char *pos = text;
-    char line[1024];
-    int lineno = 0, rc = 0, r;
-    while ((r = ms_text_next_line(&pos, line, sizeof line)) != 0) {
-        lineno++;
-        if (r < 0 || (lineno == 1 && strncmp(line, "b1,radius_mm,max_slip_deg,", 26))) {
-            fprintf(stderr, "steeropt front: --sweep %s:%d: %s\n", path, lineno,
-                    r < 0 ? "line too long" : "not a steeropt sweep.csv (its header is b1,radius_mm,max_slip_deg,...)");
-            rc = USAGE_ERR;
-            break;
-        }
-        if (lineno == 1 || !ms_text_trim(line)[0])
-            continue;
-        double v[16];
-        const int n = ms_cli_numbers(line, v, 16);
-        if (n != 14 || fs->n_marks >= FRONT_MARKS_MAX || !(v[0] >= 0.0 && v[0] <= 1.0)) {
-            fprintf(stderr, "steeropt front: --sweep %s:%d: '%s' is not allowed (allowed: 14 numbers: b1 in 0..1, "
-                    "5 figures, 8 angles; at most %u rows)\n", path, lineno, line, FRONT_MARKS_MAX);
-            rc = USAGE_ERR;
-            break;
-        }
-        sweep_mark *m = &fs->marks[fs->n_marks];
-        m->b1 = v[0];
-        for (unsigned k = 0; k < MS_TURN_GENES && rc == 0; k++) {
-            m->genes[k] = ms_ga_snap(&fs->pf.base, k, v[6 + k]);
-            if (fabs(m->genes[k] - v[6 + k]) > 1e-9) {
-                fprintf(stderr, "steeropt front: --sweep %s:%d: %s = %g is not allowed (allowed: %g .. %g on the "
-                        "0.1 deg grid)\n", path, lineno, ms_turn_gene_name(k), v[6 + k], fs->pf.t.lo[k],
-                        fs->pf.t.hi[k]);
-                rc = USAGE_ERR;
-            }
-        }
-        fs->n_marks++;
+    for (uint32_t i = 0; i < n; i++) {
+        fs->marks[i].b1 = cf[i].b1;
+        memcpy(fs->marks[i].genes, cf[i].genes, sizeof fs->marks[i].genes);
     }
-    free(text);
-    if (rc == 0 && fs->n_marks == 0) {
-        fprintf(stderr, "steeropt front: --sweep %s: no configuration in it\n", path);
-        rc = USAGE_ERR;
-    }
-    return rc;
+    fs->n_marks = n;
+    return 0;
 }
 
 static void mark_figures(front_study *fs)
@@ -535,7 +500,7 @@ static int checks_write(const front_study *fs, const char *dir, const ms_shard *
         return -1;
     ms_ckpt_writer w = { af.f, MS_CKPT_FNV_START, 0 };
     ms_ckpt_put(&w, "%s %d\nfront %016" PRIx64 "\ndlc_budget %" PRIu64 "\nmargin_mm %a\nshard %u/%u\npoints %u\n",
-                FRONT_CHECKS_MAGIC, FRONT_CHECKS_VERSION, fs->front_hash, fs->dlc_budget, fs->margin_mm, sh->index,
+                MS_FRONT_CHECKS_MAGIC, MS_FRONT_CHECKS_VERSION, fs->front_hash, fs->dlc_budget, fs->margin_mm, sh->index,
                 sh->count, fs->n_front);
     char line[2048];
     for (uint32_t i = 0; i < fs->n_front; i++) {
@@ -553,125 +518,15 @@ static int checks_write(const front_study *fs, const char *dir, const ms_shard *
     return ms_ckpt_commit(&w, &af);
 }
 
-static int parse_uint(const char *s, uint32_t *v)
-{
-    char *end;
-    if (!s || !*s || *s == '-')
-        return -1;
-    errno = 0;
-    const unsigned long x = strtoul(s, &end, 10);
-    if (errno || *end || x > UINT32_MAX)
-        return -1;
-    *v = (uint32_t)x;
-    return 0;
-}
-
-static int parse_hex(const char *s, double *v) { return s ? ms_ckpt_hex(s, 0, 0, v) : -1; }
-
-/* Read dir's front_checks.txt into fs->chk (only records not already there; `owner`, when not NULL,
- * must own every record and the file must name it as its shard).  0 read, 1 absent, -1 with err. */
+/* Read dir's front_checks.txt into fs->chk (sim/ms_front_checks.h: only records not already there;
+ * `owner`, when not NULL, must own every record and the file must name it as its shard).  0 read,
+ * 1 absent, -1 with err. */
 static int checks_read(front_study *fs, const char *dir, const ms_shard *owner, ms_shard *sh, char *err, size_t en)
 {
     char path[1100];
     path_in(path, sizeof path, dir, FRONT_CHECKS_FILE);
-    if (access(path, F_OK) != 0)
-        return 1;
-    char *text = ms_read_text_file_max(path, MS_CKPT_MAX_BYTES, err, en);
-    if (!text)
-        return -1;
-    /* the framing and checksum before any record is believed */
-    const char *body_end;
-    if (ms_ckpt_verify(text, path, FRONT_CHECKS_MAGIC, "steeropt front checks file", FRONT_CHECKS_VERSION,
-                       "; version 1 has no checksum: check the points again (steeropt front --out NEW)", &body_end,
-                       err, en)) {
-        free(text);
-        return -1;
-    }
-    text[body_end - text] = '\0';
-    const char *pos = strchr(text, '\n') + 1;
-    char line[2048];
-    int lineno = 1, rc = -1, r, hdr = 0;
-    while ((r = ms_text_next_line(&pos, line, sizeof line)) != 0) {
-        lineno++;
-        char *w[24] = { NULL };
-        int nw = 0;
-        char *save = NULL;
-        for (char *t = strtok_r(line, " ", &save); t && nw < 24; t = strtok_r(NULL, " ", &save))
-            w[nw++] = t;
-        int bad = r < 0 || nw == 0;
-        uint64_t u64 = 0;
-        double d = 0.0;
-        char *end = NULL;
-        const int bit = bad ? 0 : !strcmp(w[0], "front") ? 1 : !strcmp(w[0], "dlc_budget") ? 2 :
-                                  !strcmp(w[0], "margin_mm") ? 4 : !strcmp(w[0], "shard") ? 8 :
-                                  !strcmp(w[0], "points") ? 16 : 0;
-        if (bit & hdr)
-            bad = 1;   /* a header record twice */
-        if (bad) {
-        } else if (!strcmp(w[0], "front") && nw == 2) {
-            bad = (u64 = strtoull(w[1], &end, 16), *end) || u64 != fs->front_hash;
-            if (bad)
-                ms_text_errf(err, en, "%s:%d: these checks were made for another front (its checkpoint differs)", path,
-                             lineno);
-            hdr |= 1;
-        } else if (!strcmp(w[0], "dlc_budget") && nw == 2) {
-            bad = (u64 = strtoull(w[1], &end, 10), *end) || u64 != fs->dlc_budget;
-            hdr |= 2;
-        } else if (!strcmp(w[0], "margin_mm") && nw == 2) {
-            bad = parse_hex(w[1], &d) || d != fs->margin_mm;
-            hdr |= 4;
-        } else if (!strcmp(w[0], "shard") && nw == 2) {
-            bad = ms_shard_parse(w[1], sh) || (owner && (sh->index != owner->index || sh->count != owner->count));
-            hdr |= 8;
-        } else if (!strcmp(w[0], "points") && nw == 2) {
-            uint32_t np = 0;
-            bad = parse_uint(w[1], &np) || np != fs->n_front;
-            hdr |= 16;
-        } else if (!strcmp(w[0], "check") && nw == 20 && hdr == 31) {
-            uint32_t k = 0, pe = 0, ev = 0, gg = 0, ge = 0, passed = 2, refined = 2, ng = 0;
-            ms_dlc_search_result res;
-            memset(&res, 0, sizeof res);
-            bad = parse_uint(w[1], &k) || k < 1 || k > fs->n_front || parse_uint(w[2], &passed) || passed > 1 ||
-                  parse_hex(w[3], &res.cost_mm) || !(res.cost_mm >= 0.0) || parse_uint(w[4], &ev) ||
-                  parse_uint(w[5], &gg) || parse_uint(w[6], &ge) || !ms_ga_termination_parse(w[7], &res.ga_term) ||
-                  parse_hex(w[8], &res.ga_cost_mm) || parse_uint(w[9], &refined) || refined > 1 ||
-                  parse_uint(w[10], &pe) || parse_uint(w[11], &ng) || ng != MS_DLC_GENES_MAX ||
-                  ev != ge + pe || ev > fs->dlc_budget || (passed == 1 && res.cost_mm != 0.0) ||
-                  (refined == 0 && pe != 0);
-            for (unsigned j = 0; j < MS_DLC_GENES_MAX && !bad; j++)
-                bad = parse_hex(w[12 + j], &res.genes[j]);
-            if (!bad && owner && !ms_shard_owns(owner, k - 1u))
-                bad = 1, ms_text_errf(err, en, "%s:%d: point %u is not shard %u/%u's", path, lineno, k, owner->index,
-                                      owner->count);
-            if (!bad && fs->chk[k - 1u].done && owner)
-                bad = 1, ms_text_errf(err, en, "%s:%d: point %u is checked twice", path, lineno, k);
-            if (!bad && !fs->chk[k - 1u].done) {
-                res.passed = passed == 1;
-                res.refined = refined == 1;
-                res.evaluations = ev;
-                res.ga_generations = gg;
-                res.ga_evaluations = ge;
-                res.polish_evaluations = pe;
-                fs->chk[k - 1u].r = res;
-                fs->chk[k - 1u].done = 1;
-            }
-        } else {
-            bad = 1;
-        }
-        if (bad) {
-            if (!err[0] || !strstr(err, path))
-                ms_text_errf(err, en, "%s:%d: bad record '%s'", path, lineno, nw ? w[0] : "");
-            goto out;
-        }
-    }
-    if (hdr != 31) {
-        ms_text_errf(err, en, "%s: a header record is missing", path);
-        goto out;
-    }
-    rc = 0;
-out:
-    free(text);
-    return rc;
+    const ms_front_checks_study st = { fs->front_hash, fs->dlc_budget, fs->margin_mm, fs->n_front };
+    return ms_front_checks_read(path, &st, owner, sh, fs->chk, err, en);
 }
 
 static int check_item(void *ctx, uint32_t j)

@@ -19,11 +19,13 @@
 #include "ms_prob_turn.h"
 #include "ms_shard.h"
 #include "ms_svg.h"
+#include "ms_sweep_runs.h"
 #include "ms_textfile.h"
 #include "ms_turn.h"
 #include "steeropt.h"
 
 #define SWEEP_MAX 32
+_Static_assert(SWEEP_MAX == MS_SWEEP_MAX_BIASES, "sweep_runs.txt holds every bias of a sweep");
 
 typedef struct {
     double b1[SWEEP_MAX];
@@ -403,119 +405,74 @@ int cmd_sweep(int argc, char **argv)
 
 /* ---- merge ------------------------------------------------------------------------------ */
 
-/* Read dir's sweep_runs.txt: its header lines into hdr (compared between shards), the shard, and
- * (unless header_only) the runs. */
+/* Read dir's sweep_runs.txt (sim/ms_sweep_runs.h): its header lines into hdr (compared between
+ * shards), the shard, and (unless header_only) the runs. */
 static int runs_read(sweep *s, const char *dir, int header_only, char *hdr, size_t hdr_cap, ms_shard *sh, char *err,
                      size_t en)
 {
     char path[1100];
     path_in(path, sizeof path, dir, SWEEP_RUNS_FILE);
-    char *text = ms_read_text_file(path, err, en);
-    if (!text)
+    ms_sweep_run runs[SWEEP_MAX];
+    int done[SWEEP_MAX];
+    memcpy(done, s->done, sizeof done);
+    if (ms_sweep_runs_read(path, header_only, hdr, hdr_cap, sh, s->bl.n, runs, done, err, en))
         return -1;
-    const char *pos = text;
-    char line[2048];
-    int lineno = 0, rc = -1, r, have_shard = 0, have_end = 0;
-    hdr[0] = '\0';
-    while ((r = ms_text_next_line(&pos, line, sizeof line)) != 0) {
-        lineno++;
-        int bad = r < 0 || have_end;
-        if (bad) {
-        } else if (lineno == 1) {
-            bad = strcmp(line, "multisteer-sweep-runs 1");
-        } else if (!have_shard && strncmp(line, "shard ", 6)) {
-            const size_t l = strlen(hdr);
-            bad = l + strlen(line) + 2 > hdr_cap;
-            if (!bad)
-                snprintf(hdr + l, hdr_cap - l, "%s\n", line);
-        } else if (!have_shard) {
-            bad = ms_shard_parse(line + 6, sh);
-            have_shard = 1;
-        } else if (header_only) {
-            continue;
-        } else if (!strcmp(line, "end")) {
-            have_end = 1;
-        } else {
-            int b = 0, passed = 0, used = 0;
-            double v[4], g[8];
-            bad = sscanf(line, "run %d %la %la %la %la %d %la %la %la %la %la %la %la %la%n", &b, &v[0], &v[1], &v[2],
-                         &v[3], &passed, &g[0], &g[1], &g[2], &g[3], &g[4], &g[5], &g[6], &g[7], &used) != 14 ||
-                  line[used] != '\0' || b < 1 || b > s->bl.n || passed < 0 || passed > 1 ||
-                  !ms_shard_owns(sh, (uint32_t)(b - 1)) || s->done[b - 1];
-            if (!bad) {
-                s->rad[b - 1] = v[0];
-                s->slip[b - 1] = v[1];
-                s->J[b - 1] = v[2];
-                s->cost[b - 1] = v[3];
-                s->passed[b - 1] = passed;
-                memcpy(s->genes[b - 1], g, sizeof g);
-                s->done[b - 1] = 1;
-            }
+    for (int b = 0; b < s->bl.n; b++)
+        if (done[b] && !s->done[b]) {
+            s->rad[b] = runs[b].radius_mm;
+            s->slip[b] = runs[b].max_slip_deg;
+            s->J[b] = runs[b].fitness;
+            s->cost[b] = runs[b].dlc_cost_mm;
+            s->passed[b] = runs[b].dlc_passed;
+            memcpy(s->genes[b], runs[b].genes, sizeof s->genes[b]);
+            s->done[b] = 1;
         }
-        if (bad) {
-            ms_text_errf(err, en, "%s:%d: bad record (not this sweep's, repeated or not the shard's)", path, lineno);
-            goto out;
-        }
-    }
-    if (!have_shard || (!header_only && !have_end)) {
-        ms_text_errf(err, en, "%s: truncated (no 'end' record)", path);
-        goto out;
-    }
-    rc = 0;
-out:
-    free(text);
-    return rc;
+    return 0;
 }
 
-/* The sweep's settings from the first shard's header. */
+/* The sweep's settings from the first shard's header (sim/ms_sweep_runs.h). */
 static int runs_settings(sweep *s, const char *hdr, const char *dir)
 {
-    char veh[4200] = "", sel[32], pair[32], mate[32], mut[32], basis[16];
-    ms_ga_settings *g = &s->c.set;
-    int avg = 0, best = 0;
-    const char *l = hdr;
-    int ok = sscanf(l, "vehicle %4199s", veh) == 1;
-    l = strchr(l, '\n');
-    ok = ok && l && sscanf(l + 1, "ga %u %31s %31s %31s %31s %u %u %u %u %u %d %la %d %la %la %la %" SCNu64, &g->pop,
-                           sel, pair, mate, mut, &g->mutation_rate, &g->n_elite, &g->tournament_size, &g->max_gen,
-                           &g->stall_gen, &avg, &g->avg_target, &best, &g->best_target, &g->sbx_eta, &g->pm_eta,
-                           &g->seed) == 17;
-    ok = ok && ms_ga_selection_parse(sel, &g->selection) && ms_ga_pairing_parse(pair, &g->pairing) &&
-         ms_ga_mating_parse(mate, &g->mating) && ms_ga_mutation_parse(mut, &g->mutation);
-    g->use_avg_target = avg != 0;
-    g->use_best_target = best != 0;
-    l = ok ? strchr(l + 1, '\n') : NULL;
-    ok = ok && l && sscanf(l + 1, "seeds %" SCNu64, &s->n_seeds) == 1;
-    l = ok ? strchr(l + 1, '\n') : NULL;
-    ok = ok && l && sscanf(l + 1, "lane_basis %15s", basis) == 1;
-    s->dlc_track = ok && !strcmp(basis, "track");
-    l = ok ? strchr(l + 1, '\n') : NULL;
-    ok = ok && l && sscanf(l + 1, "dlc_gens %" SCNu64, &s->dlc_gens) == 1;
-    l = ok ? strchr(l + 1, '\n') : NULL;
-    ok = ok && l && sscanf(l + 1, "dlc_b1 %d %la", &s->dlc_b1_given, &s->dlc_b1) == 2;
-    l = ok ? strchr(l + 1, '\n') : NULL;
-    int n = 0, used = 0;
-    ok = ok && l && sscanf(l + 1, "biases %d%n", &n, &used) == 1 && n >= 1 && n <= SWEEP_MAX;
-    const char *p = ok ? l + 1 + used : NULL;
-    for (int b = 0; ok && b < n; b++) {
-        char *end;
-        s->bl.b1[b] = strtod(p, &end);
-        ok = end != p;
-        p = end;
-    }
-    s->bl.n = ok ? n : 0;
-    if (!ok) {
-        fprintf(stderr, "steeropt merge: %s/%s: its settings cannot be read\n", dir, SWEEP_RUNS_FILE);
+    ms_sweep_settings st;
+    char path[1100], err[800];
+    path_in(path, sizeof path, dir, SWEEP_RUNS_FILE);
+    if (ms_sweep_runs_settings(hdr, path, &st, err, sizeof err)) {
+        fprintf(stderr, "steeropt merge: %s\n", err);
         return 1;
     }
-    if (strcmp(veh, "builtin")) {
-        const size_t len = strlen(veh);
+    ms_ga_settings *g = &s->c.set;
+    g->pop = st.ga.pop;
+    g->selection = st.ga.selection;
+    g->pairing = st.ga.pairing;
+    g->mating = st.ga.mating;
+    g->mutation = st.ga.mutation;
+    g->mutation_rate = st.ga.mutation_rate;
+    g->n_elite = st.ga.n_elite;
+    g->tournament_size = st.ga.tournament_size;
+    g->max_gen = st.ga.max_gen;
+    g->stall_gen = st.ga.stall_gen;
+    g->use_avg_target = st.ga.use_avg_target;
+    g->avg_target = st.ga.avg_target;
+    g->use_best_target = st.ga.use_best_target;
+    g->best_target = st.ga.best_target;
+    g->sbx_eta = st.ga.sbx_eta;
+    g->pm_eta = st.ga.pm_eta;
+    g->seed = st.ga.seed;
+    s->n_seeds = st.seeds;
+    s->dlc_track = st.lane_track;
+    s->dlc_gens = st.dlc_gens;
+    s->dlc_b1_given = st.dlc_b1_given;
+    s->dlc_b1 = st.dlc_b1;
+    s->bl.n = st.n_biases;
+    memcpy(s->bl.b1, st.b1, sizeof s->bl.b1);
+    if (strcmp(st.vehicle, "builtin")) {
+        const size_t len = strlen(st.vehicle);
         if (len >= sizeof s->c.vehicle_path_buf) {
             fprintf(stderr, "steeropt merge: %s/%s: the vehicle path is longer than %zu bytes\n", dir,
                     SWEEP_RUNS_FILE, sizeof s->c.vehicle_path_buf - 1);
             return 1;
         }
-        memcpy(s->c.vehicle_path_buf, veh, len + 1);
+        memcpy(s->c.vehicle_path_buf, st.vehicle, len + 1);
         s->c.vehicle_path = s->c.vehicle_path_buf;
     }
     return 0;

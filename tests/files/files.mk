@@ -10,7 +10,8 @@ $(BUILD)/tests/test_textfile: $(call obj,tests/files/test_textfile.c sim/ms_text
 # corpus here (tests/files/corpus/<reader>/), fuzzed for a bounded time with
 # clang's libFuzzer by tests/files/fuzz_files.sh.
 FUZZ_FILES_SRCS := tests/files/fuzz_veh.c tests/files/fuzz_tir.c tests/files/fuzz_cfg.c tests/files/fuzz_ckpt.c \
-                   tests/files/fuzz_nodecfg.c tests/files/fuzz_nsga2ckpt.c
+                   tests/files/fuzz_nodecfg.c tests/files/fuzz_nsga2ckpt.c tests/files/fuzz_frontchecks.c \
+                   tests/files/fuzz_sweepruns.c tests/files/fuzz_sweepcsv.c
 TESTS += $(BUILD)/tests/files/fuzz_files_replay
 TEST_SCRIPTS += tests/files/fuzz_files.sh tests/files/test_hostile.sh
 $(BUILD)/tests/files/fuzz_files_replay: $(call obj,tests/files/fuzz_files_replay.c $(FUZZ_FILES_SRCS)) $(LIBSIM) $(LIBCORE)

@@ -35,7 +35,7 @@ static int sphere(void *ctx, const double *g, uint64_t seed, ms_ga_eval *out)
 int ms_fuzz_ckpt(const uint8_t *data, size_t size)
 {
     size_t n = size;
-    char *t = size > 0 && data[0] == 'R' ? fuzz_resealed(data, size, &n) : fuzz_text(data, size);
+    char *t = fuzz_input(data, size, 1, &n);
     if (!t)
         return 0;
     char err[1024] = "";
@@ -88,11 +88,4 @@ done:
     return accepted;
 }
 
-#ifdef MS_LIBFUZZER
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
-{
-    (void)ms_fuzz_ckpt(data, size);
-    return 0;
-}
-#endif
+MS_FUZZ_ENTRY(ms_fuzz_ckpt)

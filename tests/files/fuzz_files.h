@@ -6,8 +6,9 @@
  * of the file-input policy, then the reader's parser) and every property
  * checked aborts when violated, so a crash report means a real bug (or UB
  * under UBSan).  Built with -DMS_LIBFUZZER, a target is a libFuzzer entry
- * point (tests/files/fuzz_files.sh); without it, build/tests/files/fuzz_files_replay
- * runs the committed corpus (tests/files/corpus/<reader>/) through all of them. */
+ * point (tests/files/fuzz_files.sh; MS_FUZZ_ENTRY below); without it,
+ * build/tests/files/fuzz_files_replay runs the committed corpus (tests/files/corpus/<reader>/)
+ * through all of them. */
 #ifndef FUZZ_FILES_H
 #define FUZZ_FILES_H
 
@@ -75,11 +76,42 @@ static inline char *fuzz_resealed(const uint8_t *data, size_t size, size_t *len)
     return out;
 }
 
+/* The input of a target: as it is, or resealed (fuzz_resealed) when resealable and it starts with
+ * 'R'; *len its length.  A malloc'd string, or NULL. */
+static inline char *fuzz_input(const uint8_t *data, size_t size, int resealable, size_t *len)
+{
+    *len = size;
+    return resealable && size > 0 && data[0] == 'R' ? fuzz_resealed(data, size, len) : fuzz_text(data, size);
+}
+
+/* A copy of the first n bytes of t, NUL-terminated (a second parse of an input a parser cuts). */
+static inline char *fuzz_copy(const char *t, size_t n)
+{
+    return fuzz_text((const uint8_t *)t, n);
+}
+
+/* The libFuzzer entry point of a target (defined only when built with -DMS_LIBFUZZER); written
+ * after the target, without a semicolon. */
+#ifdef MS_LIBFUZZER
+#define MS_FUZZ_ENTRY(target)                                                                           \
+    int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);                                       \
+    int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)                                        \
+    {                                                                                                   \
+        (void)target(data, size);                                                                       \
+        return 0;                                                                                       \
+    }
+#else
+#define MS_FUZZ_ENTRY(target)
+#endif
+
 int ms_fuzz_veh(const uint8_t *data, size_t size);
 int ms_fuzz_tir(const uint8_t *data, size_t size);
 int ms_fuzz_cfg(const uint8_t *data, size_t size);
 int ms_fuzz_ckpt(const uint8_t *data, size_t size);
 int ms_fuzz_nodecfg(const uint8_t *data, size_t size);
 int ms_fuzz_nsga2ckpt(const uint8_t *data, size_t size);
+int ms_fuzz_frontchecks(const uint8_t *data, size_t size);
+int ms_fuzz_sweepruns(const uint8_t *data, size_t size);
+int ms_fuzz_sweepcsv(const uint8_t *data, size_t size);
 
 #endif

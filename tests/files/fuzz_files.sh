@@ -1,5 +1,5 @@
 #!/bin/bash
-# Fuzz every file reader (tests/files/fuzz_{veh,tir,cfg,ckpt,nodecfg,nsga2ckpt}.c) with clang's
+# Fuzz every file reader (tests/files/fuzz_{veh,tir,cfg,ckpt,nodecfg,nsga2ckpt,frontchecks,sweepruns,sweepcsv}.c) with clang's
 # libFuzzer + ASan + UBSan for a bounded time each, starting from the committed
 # corpus (tests/files/corpus/<reader>/).  New inputs go to a temporary
 # directory, never into the repository.
@@ -10,7 +10,7 @@
 set -u
 secs=${MS_FUZZ_FILES_SECONDS:-6}
 CLANG=${CLANG:-clang}
-readers=${MS_FUZZ_FILES_READERS:-"veh tir cfg ckpt nodecfg nsga2ckpt"}
+readers=${MS_FUZZ_FILES_READERS:-"veh tir cfg ckpt nodecfg nsga2ckpt frontchecks sweepruns sweepcsv"}
 out=build/fuzz
 mkdir -p "$out"
 tmp=$(mktemp -d) || exit 2

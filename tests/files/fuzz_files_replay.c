@@ -48,6 +48,9 @@ static void test_replay_cfg(void) { replay("cfg", ms_fuzz_cfg, 4); }
 static void test_replay_ckpt(void) { replay("ckpt", ms_fuzz_ckpt, 4); }
 static void test_replay_nodecfg(void) { replay("nodecfg", ms_fuzz_nodecfg, 4); }
 static void test_replay_nsga2ckpt(void) { replay("nsga2ckpt", ms_fuzz_nsga2ckpt, 4); }
+static void test_replay_frontchecks(void) { replay("frontchecks", ms_fuzz_frontchecks, 4); }
+static void test_replay_sweepruns(void) { replay("sweepruns", ms_fuzz_sweepruns, 4); }
+static void test_replay_sweepcsv(void) { replay("sweepcsv", ms_fuzz_sweepcsv, 4); }
 
 int main(void)
 {
@@ -57,5 +60,8 @@ int main(void)
     MS_RUN(test_replay_ckpt);
     MS_RUN(test_replay_nodecfg);
     MS_RUN(test_replay_nsga2ckpt);
+    MS_RUN(test_replay_frontchecks);
+    MS_RUN(test_replay_sweepruns);
+    MS_RUN(test_replay_sweepcsv);
     return ms_test_finish();
 }

@@ -31,7 +31,7 @@ static int two(void *ctx, const double *g, uint64_t seed, double *obj, double *v
 int ms_fuzz_nsga2ckpt(const uint8_t *data, size_t size)
 {
     size_t n = size;
-    char *t = size > 0 && data[0] == 'R' ? fuzz_resealed(data, size, &n) : fuzz_text(data, size);
+    char *t = fuzz_input(data, size, 1, &n);
     if (!t)
         return 0;
     char err[1024] = "";
@@ -90,11 +90,4 @@ done:
     return accepted;
 }
 
-#ifdef MS_LIBFUZZER
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
-{
-    (void)ms_fuzz_nsga2ckpt(data, size);
-    return 0;
-}
-#endif
+MS_FUZZ_ENTRY(ms_fuzz_nsga2ckpt)

@@ -37,11 +37,4 @@ int ms_fuzz_veh(const uint8_t *data, size_t size)
     return accepted;
 }
 
-#ifdef MS_LIBFUZZER
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
-{
-    (void)ms_fuzz_veh(data, size);
-    return 0;
-}
-#endif
+MS_FUZZ_ENTRY(ms_fuzz_veh)

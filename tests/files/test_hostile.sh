@@ -134,6 +134,68 @@ ck_case extra_without_value 's/^extra bias .*/extra bias/' 1 turn "bad record 'e
 ck_case nan_gene 's/^\(ind 2 [^ ]* [^ ]* \)[^ ]*/\1nan/' 1 sphere 'gene 0 = nan'
 ck_case bias_7 's/^extra bias .*/extra bias 7/' 1 turn "extra bias = '7' (allowed: a number in 0 .. 1)"
 
+# ---- the studies' own files (sim/ms_front_checks, ms_sweep_runs, ms_sweep_csv): a FIFO refused at
+# once, a damaged record named by its field and value (behind a valid checksum), nothing run ----
+$SO front --pop 4 --max-gen 1 --seed 2 --dlc-budget 200 --threads 1 --quiet --out "$T/fc" > /dev/null 2>&1
+fc_case() { # NAME SED-EXPR EXPECT: front --resume on a copy whose front_checks.txt is edited and resealed
+  rm -rf "$T/fc_$1"; cp -r "$T/fc" "$T/fc_$1"
+  sed -i "$2" "$T/fc_$1/front_checks.txt"; reseal "$T/fc_$1/front_checks.txt"
+  $SO front --resume "$T/fc_$1" --quiet > "$T/out" 2> "$T/err"; local rc=$?
+  if [ $rc -ne 0 ] && ! grep -q '^front_points=' "$T/out" && grep -q -- "$3" "$T/err"; then pass "front_checks_$1"
+  else fail "front_checks_$1" "exit $rc: $(errof "$T/err")"; fi
+}
+if [ -s "$T/fc/front_checks.txt" ]; then
+  fc_case over_budget 's/^\(check 1 [01] [^ ]*\) [0-9]*/\1 300/' "evaluations = '300' is not allowed (allowed: 0 .. 200"
+  fc_case decimal_cost 's/^\(check 1 [01]\) [^ ]*/\1 0.5/' "cost_mm = '0.5' is not allowed (allowed: a hex float >= 0)"
+  fc_case point_out_of_range 's/^check 1 /check 99 /' "check point = '99' is not allowed (allowed: a point 1 .. "
+  fc_case unknown_record 's/^points /pointz /' "record = 'pointz' is not allowed"
+  rm -rf "$T/fc_fifo"; cp -r "$T/fc" "$T/fc_fifo"; rm "$T/fc_fifo/front_checks.txt"; mkfifo "$T/fc_fifo/front_checks.txt"
+  timeout 20 $SO front --resume "$T/fc_fifo" --quiet > "$T/out" 2> "$T/err"; rc=$?
+  if [ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q 'FIFO' "$T/err"; then pass front_checks_fifo
+  else fail front_checks_fifo "exit $rc: $(errof "$T/err")"; fi
+else
+  fail front_checks_cases "the front run for them wrote no front_checks.txt"
+fi
+for i in 1 2; do
+  $SO sweep --b1 0.4,0.7 --pop 4 --max-gen 1 --shard $i/2 --threads 1 --quiet --out "$T/sw$i" > /dev/null 2>&1
+done
+sr_case() { # NAME SHARD SED-EXPR EXPECT: merge with shard SHARD's sweep_runs.txt edited (1: the settings' source)
+  rm -rf "$T/sr_$1" "$T/srm_$1"; cp -r "$T/sw$2" "$T/sr_$1"; sed -i "$3" "$T/sr_$1/sweep_runs.txt"
+  local d1="$T/sw1" d2="$T/sr_$1"
+  [ "$2" = 1 ] && d1="$T/sr_$1" d2="$T/sw2"
+  $SO merge "$d1" "$d2" --quiet --out "$T/srm_$1" > "$T/out" 2> "$T/err"; local rc=$?
+  if [ $rc -ne 0 ] && [ ! -e "$T/srm_$1/sweep.csv" ] && grep -q -- "$4" "$T/err"; then pass "sweep_runs_$1"
+  else fail "sweep_runs_$1" "exit $rc: $(errof "$T/err")"; fi
+}
+if [ -s "$T/sw2/sweep_runs.txt" ]; then
+  sr_case decimal_radius 2 's/^\(run 2\) [^ ]*/\1 8371.169/' "radius_mm = '8371.169' is not allowed (allowed: a finite hex float)"
+  sr_case other_shards_bias 2 's/^run 2 /run 1 /' "run bias = '1' is not allowed (allowed: a bias of shard 2/2)"
+  sr_case lane_basis 1 's/^lane_basis width/lane_basis body/' "lane_basis = 'body' is not allowed (allowed: width, track)"
+  sr_case no_end 2 '/^end$/d' "truncated (no 'end' record)"
+  rm -rf "$T/sr_fifo" "$T/srm_fifo"; cp -r "$T/sw2" "$T/sr_fifo"; rm "$T/sr_fifo/sweep_runs.txt"; mkfifo "$T/sr_fifo/sweep_runs.txt"
+  timeout 20 $SO merge "$T/sw1" "$T/sr_fifo" --quiet --out "$T/srm_fifo" > "$T/out" 2> "$T/err"; rc=$?
+  if [ $rc -ne 0 ] && [ $rc -ne 124 ] && grep -q 'FIFO' "$T/err"; then pass sweep_runs_fifo
+  else fail sweep_runs_fifo "exit $rc: $(errof "$T/err")"; fi
+else
+  fail sweep_runs_cases "the sweep shards for them wrote no sweep_runs.txt"
+fi
+printf 'b1,radius_mm,max_slip_deg,fitness,dlc_cost_mm,dlc_passed,L1,L2,L3,L4,R1,R2,R3,R4\n0.400,8371.169,2.3315,-0.347904,916.602,0,-23.3,-7.8,10.2,26.6,-19.5,-6.1,6.4,19.8\n' > "$T/sw.csv"
+sc_case() { # NAME FILE EXPECT: steeropt front --sweep FILE refused before the run
+  timeout 20 $SO front --pop 4 --max-gen 1 --dlc-budget 0 --sweep "$2" --quiet --out "$T/sc_$1" > "$T/out" 2> "$T/err"; local rc=$?
+  if [ $rc -eq 2 ] && ! grep -q '^front_points=' "$T/out" && grep -q -- "$3" "$T/err"; then pass "sweep_csv_$1"
+  else fail "sweep_csv_$1" "exit $rc: $(errof "$T/err")"; fi
+}
+sed 's/,916.602,/,nan,/' "$T/sw.csv" > "$T/sw_nan.csv"
+sed 's/,-23.3,/,-23.35,/' "$T/sw.csv" > "$T/sw_grid.csv"
+sed 's/,19.8$/,19.8,1/' "$T/sw.csv" > "$T/sw_15.csv"
+{ cat "$T/sw.csv"; printf '0.5,1,2,3,4,0,-23.3,-7.8,10.2,26.6,-19.5,-6.1,6.4,19.8\0\n'; } > "$T/sw_nul.csv"
+mkfifo "$T/sw_fifo.csv"
+sc_case nan_column "$T/sw_nan.csv" "dlc_cost_mm = 'nan' is not a number (allowed: a decimal number)"
+sc_case off_grid_angle "$T/sw_grid.csv" 'L1 = -23.35 is not allowed (allowed: -30 .. -20 on the 0.1 deg grid)'
+sc_case fifteen_columns "$T/sw_15.csv" 'more than 14 values (allowed: the 14 columns b1,'
+sc_case nul_byte "$T/sw_nul.csv" 'NUL byte'
+sc_case fifo "$T/sw_fifo.csv" 'FIFO'
+
 # ---- no silent cut: long arguments and lines are read whole or refused ----
 long_r4="-29,-16,13.7,27,-26.5,-13.6,8.39,$(printf '0%.0s' $(seq 1 250))23"   # R4 = 23 after 250 zeros
 $SO dlc --angles "$long_r4" --pop 4 --max-gen 1 --seed 2 --threads 1 --quiet --out "$T/dl" > "$T/out" 2> "$T/err"; rc=$?
