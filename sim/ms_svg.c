@@ -202,6 +202,34 @@ static void grid_and_tick(ms_svg *s, double gx1, double gy1, double gx2, double 
         ty1, tx2, ty2);
 }
 
+/* The grid lines (pass 0) or the tick marks (pass 1) of an axis as one path (a page's plots: the same
+ * lines, a tenth of the bytes of one element each). */
+static void axis_path(ms_svg *s, bool y_axis, double lo, double hi, double step, int pass)
+{
+    const double px = s->px, py = s->py, pw = s->pw, ph = s->ph;
+    const int d = s->coord_dec;
+    out(s, "<path d=\"");
+    for (int i = 0; i < 1000; i++) {
+        const double v = (ceil(lo / step - 1e-9) + i) * step;
+        if (v > hi + step * 1e-9)
+            break;
+        if (y_axis) {
+            const double Y = ms_svg_py(s, v);
+            if (pass == 0)
+                out(s, "M%.*f %.*fH%.*f", d, px, d, Y, d, px + pw);
+            else
+                out(s, "M%.*f %.*fh5", d, px - 5, d, Y);
+        } else {
+            const double X = ms_svg_px(s, v);
+            if (pass == 0)
+                out(s, "M%.*f %.*fV%.*f", d, X, d, py, d, py + ph);
+            else
+                out(s, "M%.*f %.*fv5", d, X, d, py + ph);
+        }
+    }
+    out(s, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"1\"/>\n", pass == 0 ? "#dddddd" : "black");
+}
+
 /* Grid lines, tick marks and tick labels of the x axis (below the panel) or
  * the y axis (left of it): about n ticks over [lo, hi]. */
 static void axis_ticks(ms_svg *s, bool y_axis, double lo, double hi, int n)
@@ -209,21 +237,37 @@ static void axis_ticks(ms_svg *s, bool y_axis, double lo, double hi, int n)
     const double step = tick_step(hi - lo, n);
     const double px = s->px, py = s->py, pw = s->pw, ph = s->ph;
     char buf[48];
+    if (s->stream) {
+        axis_path(s, y_axis, lo, hi, step, 0);
+        axis_path(s, y_axis, lo, hi, step, 1);
+        out(s, "<g text-anchor=\"%s\">\n", y_axis ? "end" : "middle");   /* the labels share it */
+    }
     for (int i = 0; i < 1000; i++) {
         const double v = (ceil(lo / step - 1e-9) + i) * step;
         if (v > hi + step * 1e-9)
             break;
         fmt_tick(buf, sizeof buf, v, step);
+        const int d = s->coord_dec;
         if (y_axis) {
             const double Y = ms_svg_py(s, v);
-            grid_and_tick(s, px, Y, px + pw, Y, px - 5, Y, px, Y);
-            out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n", px - 8, Y + 4, buf);
+            if (!s->stream) {
+                grid_and_tick(s, px, Y, px + pw, Y, px - 5, Y, px, Y);
+                out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"end\">%s</text>\n", px - 8, Y + 4, buf);
+            } else {
+                out(s, "<text x=\"%.*f\" y=\"%.*f\">%s</text>\n", d, px - 8, d, Y + 4, buf);
+            }
         } else {
             const double X = ms_svg_px(s, v);
-            grid_and_tick(s, X, py, X, py + ph, X, py + ph, X, py + ph + 5);
-            out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%s</text>\n", X, py + ph + 18, buf);
+            if (!s->stream) {
+                grid_and_tick(s, X, py, X, py + ph, X, py + ph, X, py + ph + 5);
+                out(s, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"middle\">%s</text>\n", X, py + ph + 18, buf);
+            } else {
+                out(s, "<text x=\"%.*f\" y=\"%.*f\">%s</text>\n", d, X, d, py + ph + 18, buf);
+            }
         }
     }
+    if (s->stream)
+        out(s, "</g>\n");
 }
 
 void ms_svg_panel(ms_svg *s, double px, double py, double pw, double ph, double x0, double x1, double y0,
@@ -287,9 +331,138 @@ static void stroke_attrs(ms_svg *s, const char *color, double width_px, const ch
     }
 }
 
+/* A number of tenths of a pixel, as short as SVG path data allows ("12", ".3", "-1.5"), after a separator
+ * unless it starts with '-' or follows a command letter. */
+static void put_tenths(ms_svg *s, long v, bool after_cmd)
+{
+    const long a = v < 0 ? -v : v;
+    if (v >= 0 && !after_cmd)
+        out(s, " ");
+    if (v < 0)
+        out(s, "-");
+    if (a % 10 == 0)
+        out(s, "%ld", a / 10);
+    else if (a < 10)
+        out(s, ".%ld", a % 10);
+    else
+        out(s, "%ld.%ld", a / 10, a % 10);
+}
+
+/* The simplified line of a page's plot (ms_svg_line in a stream): the points kept are drawn through
+ * exactly (in tenths of a pixel) and every point dropped lies within MS_SVG_STREAM_TOL_PX of the
+ * segment drawn over it, so nothing visible is lost. */
+typedef struct {
+    bool open, need_l, cmd;   /* a path is open; its "l" is still to come; the last thing written is it */
+    long ax, ay;              /* the anchor: the last point written, in tenths of a pixel */
+    double axd, ayd;          /* the same point unrounded */
+    size_t n;                 /* points pending since the anchor (the last is the candidate end) */
+    double px[MS_SVG_STREAM_RUN], py[MS_SVG_STREAM_RUN];
+} svg_run;
+
+/* Distance of (qx, qy) to the segment (ax, ay)-(bx, by). */
+static double seg_dist(double ax, double ay, double bx, double by, double qx, double qy)
+{
+    const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+    double t = l2 > 0.0 ? ((qx - ax) * dx + (qy - ay) * dy) / l2 : 0.0;
+    t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    return hypot(qx - (ax + t * dx), qy - (ay + t * dy));
+}
+
+static void run_write(ms_svg *s, svg_run *r, double X, double Y)
+{
+    const long xi = lround(X * 10.0), yi = lround(Y * 10.0);
+    if (xi != r->ax || yi != r->ay) {
+        if (r->need_l) {
+            out(s, "l");
+            r->need_l = false;
+            r->cmd = true;
+        }
+        put_tenths(s, xi - r->ax, r->cmd);
+        put_tenths(s, yi - r->ay, false);
+        r->cmd = false;
+    }
+    r->ax = xi;
+    r->ay = yi;
+    r->axd = X;
+    r->ayd = Y;
+}
+
+/* the pending candidate end becomes the anchor */
+static void run_flush(ms_svg *s, svg_run *r)
+{
+    if (r->n)
+        run_write(s, r, r->px[r->n - 1], r->py[r->n - 1]);
+    r->n = 0;
+}
+
+static void run_point(ms_svg *s, svg_run *r, double X, double Y)
+{
+    if (!r->open) {
+        r->ax = lround(X * 10.0);
+        r->ay = lround(Y * 10.0);
+        r->axd = X;
+        r->ayd = Y;
+        out(s, "M%.1f %.1f", (double)r->ax / 10.0, (double)r->ay / 10.0);
+        r->open = true;
+        r->need_l = true;
+        r->cmd = false;
+        r->n = 0;
+        return;
+    }
+    /* can the segment from the anchor to this point stand for every pending one? */
+    bool ok = r->n < MS_SVG_STREAM_RUN;
+    for (size_t i = 0; ok && i < r->n; i++)
+        ok = seg_dist(r->axd, r->ayd, X, Y, r->px[i], r->py[i]) <= MS_SVG_STREAM_TOL_PX;
+    if (!ok)
+        run_flush(s, r);
+    r->px[r->n] = X;
+    r->py[r->n] = Y;
+    r->n++;
+}
+
+static void run_end(ms_svg *s, svg_run *r)
+{
+    if (!r->open)
+        return;
+    run_flush(s, r);
+    out(s, "\"/>\n");
+    r->open = false;
+}
+
+static void stream_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n,
+                        const char *color, double width_px, const char *dash)
+{
+    svg_run r;
+    memset(&r, 0, sizeof r);
+    for (size_t i = 0; i < n; i++) {
+        const double a = x[i * xs], b = y[i * ys];
+        if (!isfinite(a) || !isfinite(b)) {
+            run_end(s, &r);
+            continue;
+        }
+        double X = ms_svg_px(s, a), Y = ms_svg_py(s, b);
+        X = X < -1e5 ? -1e5 : (X > 1e5 ? 1e5 : X);
+        Y = Y < -1e5 ? -1e5 : (Y > 1e5 ? 1e5 : Y);
+        if (!r.open) {
+            out(s, "<path");
+            stroke_attrs(s, color, width_px, dash);
+            out(s, " d=\"");
+        }
+        run_point(s, &r, X, Y);
+    }
+    run_end(s, &r);
+}
+
 void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n, const char *color,
                  double width_px, const char *dash, const char *label)
 {
+    if (s->stream) {
+        out(s, "<g clip-path=\"url(#%sclip%d)\">\n", s->id_prefix, s->n_panels);
+        stream_line(s, x, xs, y, ys, n, color, width_px, dash);
+        out(s, "</g>\n");
+        add_legend(s, label, color, dash, MS_SVG_LEG_LINE);
+        return;
+    }
     bool open = false;
     double lx = 0.0, ly = 0.0;
     out(s, "<g clip-path=\"url(#%sclip%d)\">\n", s->id_prefix, s->n_panels);

@@ -74,7 +74,17 @@ void ms_svg_nice_range(double *lo, double *hi);
 /* Grow [*lo, *hi] by the finite values v[0], v[stride], ... (n values). */
 void ms_svg_extend_range(double *lo, double *hi, const double *v, size_t stride, size_t n);
 
-/* Polyline through (x[i*xs], y[i*ys]), i < n, clipped to the panel; NaN breaks it; label NULL = no legend. */
+/* A line in a stream (a page's plot) is simplified: every point it drops lies within this distance
+ * (plus the 0.05 px rounding of the segment's ends) of the segment drawn over it, and the points kept
+ * are drawn to the nearest tenth of a pixel (ms_svg_line); at most MS_SVG_STREAM_RUN points stand
+ * behind one segment. */
+#define MS_SVG_STREAM_TOL_PX 0.1
+#define MS_SVG_STREAM_RUN 64
+
+/* Polyline through (x[i*xs], y[i*ys]), i < n, clipped to the panel; NaN breaks it; label NULL = no legend.
+ * In a file every point at least 0.3 px from the last one drawn is a vertex (2 decimals); in a stream
+ * (ms_svg_open_stream) the line is one path simplified within MS_SVG_STREAM_TOL_PX, its vertices in
+ * tenths of a pixel, and the panels' grid lines and tick marks are one path per axis. */
 void ms_svg_line(ms_svg *s, const double *x, size_t xs, const double *y, size_t ys, size_t n, const char *color,
                  double width_px, const char *dash, const char *label);
 

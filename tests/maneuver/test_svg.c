@@ -1,6 +1,9 @@
 /* test_svg.c - the SVG writer: mapping, ticks, escaping, atomic write, and that
  * the output parses (xmllint) and renders (rsvg-convert) when those tools exist. */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -106,6 +109,114 @@ static void test_document(void)
     free(b);
 }
 
+/* The vertices of every simplified line ("<path ... stroke-linejoin ... d="M x y l dx dy ...") in
+ * a stream's text, subpath by subpath: v[k] the (x, y) of vertex k, start[p] the first vertex of path p. */
+enum { VMAX = 20000, PMAX = 16 };
+static size_t parse_lines(const char *t, double (*v)[2], size_t *start, size_t *np)
+{
+    size_t nv = 0;
+    *np = 0;
+    for (const char *q = t; (q = strstr(q, "<path")) != NULL; q++) {
+        const char *e = strchr(q, '>'), *lj = strstr(q, "stroke-linejoin"), *d = strstr(q, " d=\"M");
+        if (!e || !lj || lj > e || !d || d > e || *np >= PMAX)
+            continue;
+        start[(*np)++] = nv;
+        char *p;
+        double x = strtod(d + 5, &p), y = strtod(p, &p);
+        v[nv][0] = x;
+        v[nv++][1] = y;
+        if (*p == 'l')
+            p++;
+        while (*p != '"' && nv < VMAX) {
+            x += strtod(p, &p);
+            y += strtod(p, &p);
+            v[nv][0] = x;
+            v[nv++][1] = y;
+        }
+    }
+    start[*np] = nv;
+    return nv;
+}
+
+static double dist_to_path(double (*v)[2], size_t a, size_t b, double qx, double qy)
+{
+    double best = INFINITY;
+    for (size_t k = a; k < b; k++) {
+        const double ax = v[k][0], ay = v[k][1], bx = k + 1 < b ? v[k + 1][0] : ax, by = k + 1 < b ? v[k + 1][1] : ay;
+        const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+        double t = l2 > 0 ? ((qx - ax) * dx + (qy - ay) * dy) / l2 : 0.0;
+        t = t < 0 ? 0 : (t > 1 ? 1 : t);
+        const double dd = hypot(qx - ax - t * dx, qy - ay - t * dy);
+        if (dd < best)
+            best = dd;
+    }
+    return best;
+}
+
+/* A page's plot (a stream): its lines simplified without losing what shows.  A smooth curve of 2000
+ * samples, a one-sample spike, a step and a NaN gap: two paths, far fewer vertices than samples,
+ * every sample within MS_SVG_STREAM_TOL_PX + the 0.05 px rounding of the line drawn, the spike's
+ * and the last sample's vertices kept; the grid lines and ticks are one path per axis. */
+static void test_stream_lines_simplified(void)
+{
+    enum { N = 2000 };
+    static double x[N], y[N], X[N], Y[N];
+    for (int i = 0; i < N; i++) {
+        x[i] = i * 0.01;
+        y[i] = sin(x[i]) + (i == 700 ? 0.4 : 0.0) + (i >= 1200 ? 0.5 : 0.0);
+    }
+    y[1500] = NAN;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    MS_CHECK(f != NULL);
+    if (!f)
+        return;
+    ms_svg s;
+    MS_CHECK(ms_svg_open_stream(&s, f, "t-", 800, 400, "stream"));
+    ms_svg_panel(&s, 60, 20, 670, 300, 0, 20, -1.5, 2.0, "t", "time (s)", "y");
+    for (int i = 0; i < N; i++) {
+        X[i] = ms_svg_px(&s, x[i]);
+        Y[i] = ms_svg_py(&s, y[i]);
+    }
+    ms_svg_line(&s, x, 1, y, 1, N, "#1f77b4", 1.5, NULL, "y");
+    MS_CHECK(ms_svg_close(&s));
+    fclose(f);
+    static double v[VMAX][2];
+    size_t start[PMAX + 1], np = 0;
+    const size_t nv = parse_lines(buf, v, start, &np);
+    double worst = 0.0;
+    for (int i = 0; i < N; i++) {
+        if (i == 1500)
+            continue;
+        const size_t p = i < 1500 ? 0 : 1;
+        if (p >= np)
+            break;
+        const double dd = dist_to_path(v, start[p], start[p + 1], X[i], Y[i]);
+        if (dd > worst)
+            worst = dd;
+    }
+    printf("# stream line: %d samples -> %zu vertices in %zu paths, worst deviation %.3f px, %zu bytes\n", N, nv, np,
+           worst, len);
+    MS_CHECK_EQ_INT((int)np, 2);
+    MS_CHECK_MSG(nv > 10 && nv < N / 4, "%zu vertices for %d samples", nv, N);
+    MS_CHECK_MSG(worst <= MS_SVG_STREAM_TOL_PX + 0.0708, "a sample %.3f px from the line drawn", worst);
+    /* the spike's tip and the last sample are vertices (to the tenth of a pixel) */
+    int spike = 0, last = 0;
+    for (size_t k = 0; k < nv; k++) {
+        spike |= fabs(v[k][0] - X[700]) < 0.051 && fabs(v[k][1] - Y[700]) < 0.051;
+        last |= fabs(v[k][0] - X[N - 1]) < 0.051 && fabs(v[k][1] - Y[N - 1]) < 0.051;
+    }
+    MS_CHECK(spike && last);
+    /* one grid path per axis, no grid line of its own */
+    int grid = 0;
+    for (const char *q = buf; (q = strstr(q, "stroke=\"#dddddd\"")) != NULL; q++)
+        grid++;
+    MS_CHECK_EQ_INT(grid, 2);
+    MS_CHECK(strstr(buf, "<line x1") == NULL || strstr(strstr(buf, "<line x1"), "#dddddd") == NULL);
+    free(buf);
+}
+
 static void test_open_failure(void)
 {
     ms_svg s;
@@ -155,6 +266,7 @@ int main(void)
     MS_RUN(test_nice_range);
     MS_RUN(test_document);
     MS_RUN(test_open_failure);
+    MS_RUN(test_stream_lines_simplified);
     MS_RUN(test_xml_well_formed);
     MS_RUN(test_renders);
     char cmd[128];
