@@ -149,7 +149,7 @@ bool ms_prob_dlc_replay(const ms_prob_dlc *d, const double *genes, int decimals,
  * changes (the replays counted).  A point whose objective is 0 but whose replay is no pass takes the
  * replay's objective (> 0) and the search goes on.  The final individual's replay into *rep (its
  * genes as saved; rep->passed the verdict).  Serial and deterministic.  Returns the lane changes
- * used (<= max_evals, >= 1; max_evals >= 2 leaves room for the final replay). */
+ * used (>= 1; <= max_evals when max_evals >= 2: the start and the final replay are two). */
 unsigned ms_prob_dlc_polish_replay(const ms_prob_dlc *d, const double *start, unsigned max_evals,
                                    ms_dlc_replay *rep);
 
