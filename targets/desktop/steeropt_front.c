@@ -52,7 +52,6 @@ typedef struct {
     double radius_mm, max_slip_deg;   /* from its turn (NaN when it failed) */
 } sweep_mark;
 
-
 typedef struct {
     common_opts c;
     uint64_t dlc_budget;
