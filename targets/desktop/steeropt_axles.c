@@ -122,6 +122,15 @@ static int search_layout(const axles_run *s, const double *pos, const int32_t *m
     ms_dlc_search_settings(&set, s->c.set.seed);
     if (ms_dlc_search(&d, &set, (uint32_t)s->dlc_budget, &ls->r))
         return -1;
+    if (d.margin_mm > 0.0) {
+        /* --dlc-margin only steers the refinement toward clearance; the search's verdict asks for
+         * that margin, this study's is a clean pass of the genes as saved (margin 0) */
+        ms_prob_dlc d0 = d;
+        d0.margin_mm = 0.0;
+        ms_dlc_replay rep;
+        ls->r.passed = ms_prob_dlc_replay(&d0, ls->r.genes,
+                                          ls->r.refined ? MS_DLC_POLISH_DECIMALS : MS_DLC_GRID_DECIMALS, NULL, &rep);
+    }
     ms_prob_dlc_params(&d, ls->r.genes, &ls->lp);
     ls->ok = 1;
     return 0;
