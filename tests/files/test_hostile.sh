@@ -179,6 +179,18 @@ if [ -s "$T/sw2/sweep_runs.txt" ]; then
 else
   fail sweep_runs_cases "the sweep shards for them wrote no sweep_runs.txt"
 fi
+# a vehicle path with a space is a path, not a path and a stray word: the shards of a sweep on it merge
+# into the one-process sweep's file, byte for byte (the earlier reader cut the path at the space)
+mkdir -p "$T/veh dir"; cp data/ref8x8.veh data/ref8x8.tir "$T/veh dir/"
+for i in 0 1 2; do
+  sh="--shard $i/2"; [ $i = 0 ] && sh=
+  $SO sweep --vehicle "$T/veh dir/ref8x8.veh" --b1 0.4,0.7 --pop 4 --max-gen 1 $sh --threads 1 --quiet \
+    --out "$T/swv$i" > /dev/null 2>&1
+done
+$SO merge "$T/swv1" "$T/swv2" --quiet --out "$T/swvm" > "$T/out" 2> "$T/err"; rc=$?
+if [ $rc -eq 0 ] && [ -s "$T/swv0/sweep.csv" ] && cmp -s "$T/swv0/sweep.csv" "$T/swvm/sweep.csv" \
+   && grep -q "^vehicle $T/veh dir/ref8x8.veh\$" "$T/swv1/sweep_runs.txt"; then pass sweep_runs_vehicle_path_with_space
+else fail sweep_runs_vehicle_path_with_space "exit $rc: $(errof "$T/err")"; fi
 printf 'b1,radius_mm,max_slip_deg,fitness,dlc_cost_mm,dlc_passed,L1,L2,L3,L4,R1,R2,R3,R4\n0.400,8371.169,2.3315,-0.347904,916.602,0,-23.3,-7.8,10.2,26.6,-19.5,-6.1,6.4,19.8\n' > "$T/sw.csv"
 sc_case() { # NAME FILE EXPECT: steeropt front --sweep FILE refused before the run
   timeout 20 $SO front --pop 4 --max-gen 1 --dlc-budget 0 --sweep "$2" --quiet --out "$T/sc_$1" > "$T/out" 2> "$T/err"; local rc=$?
