@@ -66,7 +66,7 @@ bool ms_prob_dlc_init_ex(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_d
 {
     memset(d, 0, sizeof *d);
     const ms_dlc_ranges r = ranges ? *ranges : ms_dlc_ranges_thesis();
-    if (!vp || vp->n_axles != 4 || !(b1 >= 0.5 && b1 <= 10.0) || !ranges_ok(&r))
+    if (!vp || vp->n_axles < 2 || vp->n_axles > MS_MAX_AXLES || (!angles_mdeg && vp->n_axles != 4) || !(b1 >= 0.5 && b1 <= 10.0) || !ranges_ok(&r))
         return false;
     if (free_b1 && !(b1_lo >= 0.5 && b1_hi <= 10.0 && b1_lo <= b1_hi))
         return false;
@@ -78,7 +78,9 @@ bool ms_prob_dlc_init_ex(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_d
     d->n_genes = free_b1 ? MS_DLC_GENES_MAX : MS_DLC_GENES;
     d->vp = vp;
     d->opts = *o;
-    memcpy(d->angles_mdeg, angles_mdeg ? angles_mdeg : ms_dlc_default_angles_mdeg, sizeof d->angles_mdeg);
+    /* 2n values; the default is the 4-axle study's 8 */
+    memcpy(d->angles_mdeg, angles_mdeg ? angles_mdeg : ms_dlc_default_angles_mdeg,
+           2u * vp->n_axles * sizeof d->angles_mdeg[0]);
     const unsigned off = free_b1 ? 1u : 0u;
     double *lo = d->lo + off, *hi = d->hi + off;
     if (free_b1) {

@@ -62,7 +62,8 @@ ms_dlc_ranges ms_dlc_ranges_wide(void);
 typedef struct {
     const ms_vehicle_params *vp;
     ms_dlc_opts opts;
-    int32_t angles_mdeg[8];       /* thesis-sign maximum angles L1..L4, R1..R4 */
+    int32_t angles_mdeg[2 * MS_MAX_AXLES]; /* thesis-sign maximum angles L1..Ln, R1..Rn (n = vp->n_axles;
+                                             the rest 0) */
     double b1;                    /* the fixed first-peak time (s); unused when free_b1 */
     bool free_b1;                 /* b1 is gene 0, U(b1_lo, b1_hi) */
     double b1_lo, b1_hi;
@@ -83,8 +84,9 @@ const char *ms_dlc_gene_name(unsigned k);
 const char *ms_dlc_gene_name_free_b1(unsigned k);
 
 /* Set up the problem with a fixed b1 (s; the thesis's setting is 3.25, 7 genes; the relative gene rules
- * follow it) for these maximum angles (NULL = ms_dlc_default_angles_mdeg); false if vp has not 4 axles
- * or b1 is outside [0.5, 10].  The default study (b1 free) is ms_prob_dlc_init_ex with free_b1 and
+ * follow it) for these maximum angles (2 * vp->n_axles values L1..Ln, R1..Rn; NULL =
+ * ms_dlc_default_angles_mdeg, for 4 axles only); false if vp has fewer than 2 or more than MS_MAX_AXLES
+ * axles, angles is NULL on a vehicle without 4 axles, or b1 is outside [0.5, 10].  The default study (b1 free) is ms_prob_dlc_init_ex with free_b1 and
  * ms_prob_dlc_b1_range. */
 bool ms_prob_dlc_init(ms_prob_dlc *d, const ms_vehicle_params *vp, const ms_dlc_opts *o,
                       const int32_t *angles_mdeg, double b1);

@@ -38,6 +38,8 @@ typedef struct {
     const ms_vehicle_params *vehicle;  /* the run's vehicle (setup_vehicle) */
     ms_vehicle_params vehicle_buf;
     char vehicle_path_buf[sizeof ((ms_ckpt_kv *)0)->value];   /* a checkpoint's vehicle extra fits */
+    int any_axles;               /* set by a subcommand before setup_vehicle: any axle count the core
+                                    allows (2 .. MS_MAX_AXLES), not only 4 */
 } common_opts;
 
 /* ms_opt.flags of a subcommand's own options. */
@@ -62,7 +64,8 @@ int parse_cmdline_own_resume(int argc, char **argv, const char *cmd, const char 
                              size_t n_opts, common_opts *c);
 
 /* The vehicle of the run: --vehicle FILE (or the checkpoint's) or the built-in
- * one, into c->vehicle; 0 or USAGE_ERR after a message. */
+ * one, into c->vehicle; 4 axles, or 2 .. MS_MAX_AXLES with c->any_axles; 0 or
+ * USAGE_ERR after a message. */
 int setup_vehicle(common_opts *c);
 
 /* The message for a vehicle the 8-gene problems cannot take; returns 1. */

@@ -346,6 +346,15 @@ int setup_vehicle(common_opts *c)
                 ve.field ? ve.field : "?", ms_vehicle_status_name(ve.code));
         return USAGE_ERR;
     }
+    if (c->any_axles && c->vehicle_buf.n_axles >= 2 && c->vehicle_buf.n_axles <= MS_MAX_AXLES) {
+        c->vehicle = &c->vehicle_buf;
+        return 0;
+    }
+    if (c->any_axles) {
+        fprintf(stderr, "steeropt: --vehicle %s: %u axles (allowed: 2 .. %u)\n", c->vehicle_path,
+                (unsigned)c->vehicle_buf.n_axles, (unsigned)MS_MAX_AXLES);
+        return USAGE_ERR;
+    }
     if (c->vehicle_buf.n_axles != 4) {
         fprintf(stderr, "steeropt: --vehicle %s: %u axles (allowed: 4, the 8-gene problems)\n", c->vehicle_path,
                 (unsigned)c->vehicle_buf.n_axles);

@@ -19,12 +19,12 @@
 #include "ms_trace.h"
 #include "steeropt.h"
 
-/* Eight maximum angles (deg, thesis signs) by the policy of sim/ms_steercfg.h. */
-static int parse_angles(const char *opt, const char *s, int32_t mdeg[8])
+/* 2 * n_axles maximum angles (deg, thesis signs) by the policy of sim/ms_steercfg.h. */
+static int parse_angles(const char *opt, const char *s, unsigned n_axles, int32_t *mdeg)
 {
     char err[600];
     (void)opt;
-    if (ms_steercfg_parse_deg(s, 4, mdeg, err, sizeof err) != 0) {
+    if (ms_steercfg_parse_deg(s, n_axles, mdeg, err, sizeof err) != 0) {
         fprintf(stderr, "steeropt: %s\n", err);
         return USAGE_ERR;
     }
@@ -34,7 +34,28 @@ static int parse_angles(const char *opt, const char *s, int32_t mdeg[8])
 typedef struct {
     ms_prob_dlc d;
     unsigned polish; /* --polish N: Nelder-Mead lane changes after the GA (0 = off) */
+    const char *vehicle_path; /* --vehicle FILE (NULL: the built-in 8x8), for the replay line */
 } dlc_app;
+
+/* The 2 * n_axles angles (mdeg) as degrees with `fmt` ("%.3f" or "%g"), comma-separated, into buf. */
+static const char *angles_text(char *buf, size_t n, const int32_t *mdeg, unsigned n_axles, const char *fmt)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (unsigned k = 0; k < 2u * n_axles && used < n; k++) {
+        if (k)
+            buf[used++] = ',';
+        if (used >= n)
+            break;
+        const int w = snprintf(buf + used, n - used, fmt, mdeg[k] / 1000.0);
+        if (w < 0)
+            break;
+        used += (size_t)w;
+    }
+    if (used >= n)
+        buf[n - 1] = '\0';
+    return buf;
+}
 
 /* The shortest decimal form of v that reads back as exactly v (a checkpoint value a human can read). */
 static const char *shortest_g(char *buf, size_t n, double v)
@@ -129,13 +150,14 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     printf("refined=%d\n", refined);
     print_params("best_params", arr, dec);
     printf("b1_mode=%s\nb1_s=%.*f\n", da->d.free_b1 ? "free" : "fixed", dec, lp.b1);
-    const int32_t *m = da->d.angles_mdeg;
+    char atext[2 * MS_MAX_AXLES * 24];
+    angles_text(atext, sizeof atext, da->d.angles_mdeg, da->d.vp->n_axles, "%g");
     char speed_opt[48] = "";   /* the default 80 km/h needs none */
     if (fabs(da->d.opts.speed_mps * 3.6 - 80.0) > 1e-9)
         snprintf(speed_opt, sizeof speed_opt, " --speed %.17g", da->d.opts.speed_mps * 3.6);
-    printf("replay=steersim dlc --angles %g,%g,%g,%g,%g,%g,%g,%g --params %.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f%s%s\n",
-           m[0] / 1000.0, m[1] / 1000.0, m[2] / 1000.0, m[3] / 1000.0, m[4] / 1000.0, m[5] / 1000.0, m[6] / 1000.0,
-           m[7] / 1000.0, dec, arr[0], dec, arr[1], dec, arr[2], dec, arr[3], dec, arr[4], dec, arr[5], dec, arr[6],
+    /* the vehicle file too: without it steersim runs the built-in 8x8 */
+    printf("replay=steersim dlc%s%s --angles %s --params %.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f,%.*f%s%s\n",
+           da->vehicle_path ? " --vehicle " : "", da->vehicle_path ? da->vehicle_path : "", atext, dec, arr[0], dec, arr[1], dec, arr[2], dec, arr[3], dec, arr[4], dec, arr[5], dec, arr[6],
            dec, arr[7], da->d.opts.lane_basis == MS_DLC_BASIS_TRACK ? " --lane-basis track" : "", speed_opt);
 
     /* the final parameters' lane-change report, as steersim dlc prints it (cost=, passed=, ...) */
@@ -144,7 +166,7 @@ static int dlc_report(app *a, const ms_ga *ga, const char *dir)
     if (!buf)
         return -1;
     ms_trace tr;
-    ms_trace_init(&tr, buf, cap, 0.01, 4);
+    ms_trace_init(&tr, buf, cap, 0.01, da->d.vp->n_axles);
     ms_dlc_replay shown; /* the verdict's run again, with its trace: the whole run of the saved genes */
     (void)ms_prob_dlc_replay(&da->d, final_genes, dec, &tr, &shown);
     const ms_dlc_result r = shown.res;
@@ -199,25 +221,68 @@ static int parse_b1_range(const char *opt, const char *s, double *lo, double *hi
     return 0;
 }
 
-static int opt_angles(const char *prog, const char *opt, const char *val, void *mdeg)
-{
-    (void)prog;
-    return parse_angles(opt, val, mdeg);
-}
+/* --angles / --config as given (the last one wins): read once the vehicle, so its axle count, is known. */
+typedef struct {
+    const char *text;
+    int is_config;
+} angles_arg;
 
-/* --config original|FILE: the maximum angles of METHOD.md 1.1 or of a steeropt best.cfg. */
-static int opt_config(const char *prog, const char *opt, const char *val, void *dst)
+static int opt_angles(const char *prog, const char *opt, const char *val, void *dst)
 {
     (void)prog;
     (void)opt;
-    int32_t *mdeg = dst;
-    if (val && !strcmp(val, "original")) {
+    angles_arg *aa = dst;
+    aa->text = val;
+    aa->is_config = 0;
+    return 0;
+}
+
+static int opt_config(const char *prog, const char *opt, const char *val, void *dst)
+{
+    (void)prog;
+    angles_arg *aa = dst;
+    if (!val) {
+        fprintf(stderr, "steeropt: %s: missing value\n", opt);
+        return USAGE_ERR;
+    }
+    aa->text = val;
+    aa->is_config = 1;
+    return 0;
+}
+
+/* The maximum angles for vp: --angles (2n values), --config original (4 axles: METHOD.md 1.1) or
+ * FILE (a steeropt best.cfg of n axles), or the lane-change study's default (4 axles only: no guessed
+ * angles for another vehicle).  0, or USAGE_ERR after a message. */
+static int resolve_angles(const angles_arg *aa, const ms_vehicle_params *vp, const char *vehicle_path,
+                          int32_t *mdeg)
+{
+    const unsigned n = vp->n_axles;
+    if (!aa->text) {
+        if (n == 4) {
+            memcpy(mdeg, ms_dlc_default_angles_mdeg, 8 * sizeof *mdeg);
+            return 0;
+        }
+        fprintf(stderr, "steeropt dlc: --vehicle %s has %u axles: give its maximum angles with --angles "
+                        "L1,..,L%u,R1,..,R%u (%u values, deg, thesis signs) or --config FILE (a best.cfg of "
+                        "%u axles); the default angles are the 4-axle reference's only\n",
+                vehicle_path ? vehicle_path : "?", n, n, n, 2 * n, n);
+        return USAGE_ERR;
+    }
+    if (!aa->is_config)
+        return parse_angles("--angles", aa->text, n, mdeg);
+    if (!strcmp(aa->text, "original")) {
+        if (n != 4) {
+            fprintf(stderr, "steeropt dlc: --config original: the thesis's angles (METHOD.md 1.1) are for 4 "
+                            "axles, the vehicle has %u (allowed: --config FILE or --angles with %u values)\n",
+                    n, 2 * n);
+            return USAGE_ERR;
+        }
         memcpy(mdeg, ms_maxangles_original.thesis_mdeg, 8 * sizeof *mdeg);
         return 0;
     }
     char err[800];
-    if (!val || ms_steercfg_from_args(NULL, val, 4, NULL, mdeg, err, sizeof err) != 0) {
-        fprintf(stderr, "steeropt: %s\n", val ? err : "--config: missing value");
+    if (ms_steercfg_from_args(NULL, aa->text, n, NULL, mdeg, err, sizeof err) != 0) {
+        fprintf(stderr, "steeropt: %s\n", err);
         return USAGE_ERR;
     }
     return 0;
@@ -267,14 +332,14 @@ int cmd_dlc(int argc, char **argv)
     c.set.use_avg_target = false;
     c.set.use_best_target = true;
     c.set.best_target = 0.0;
-    int32_t mdeg[8];
+    int32_t mdeg[2 * MS_MAX_AXLES] = {0};
+    angles_arg aa = {NULL, 0};
     double b1 = MS_LANE_B1_FIXED_S;
     int lane_track = 0;
     int free_b1_flag = 0, wide = 0, b1_given = 0, range_given = 0, from_model = 0;
     uint64_t polish = MS_DLC_POLISH_DEFAULT;
     double margin = 0.0, speed_kmh = 80.0;
     double b1_range[2] = {0.0, 0.0};
-    memcpy(mdeg, ms_dlc_default_angles_mdeg, sizeof mdeg);
     const ms_opt opts[] = {
         {.name = "--b1", .kind = MS_OPT_DOUBLE, .dst = &b1, .lo = 0.5, .hi = 10.0, .flags = SO_PROBLEM,
          .given = &b1_given},
@@ -288,8 +353,8 @@ int cmd_dlc(int argc, char **argv)
          .given = &range_given},
         {.name = "--gene-ranges", .kind = MS_OPT_CHOICE, .dst = &wide, .allowed = "thesis, wide", .flags = SO_PROBLEM},
         {.name = "--lane-basis", .kind = MS_OPT_CHOICE, .dst = &lane_track, .allowed = "width, track", .flags = SO_PROBLEM},
-        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = mdeg, .parse = opt_angles, .flags = SO_PROBLEM},
-        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = mdeg, .parse = opt_config, .flags = SO_PROBLEM},
+        {.name = "--angles", .kind = MS_OPT_CUSTOM, .dst = &aa, .parse = opt_angles, .flags = SO_PROBLEM},
+        {.name = "--config", .kind = MS_OPT_CUSTOM, .dst = &aa, .parse = opt_config, .flags = SO_PROBLEM},
     };
     ms_ckpt_header h;
     const int r = parse_cmdline(argc, argv, "dlc", dlc_help, opts, ARRAY_LEN(opts), &c, &h);
@@ -308,9 +373,7 @@ int cmd_dlc(int argc, char **argv)
     if (c.resume_dir) {
         /* the problem's settings from the checkpoint, each range-checked: never guessed */
         char err[300] = "";
-        const char *s = ms_ckpt_extra(&h, "angles_deg");
-        if (!s || parse_angles("checkpoint angles_deg", s, mdeg))
-            return 1;
+        const char *s;   /* angles_deg is read with the vehicle (below) */
         uint64_t fb = 0;   /* absent in checkpoints of a fixed b1 written before b1 became free by default */
         if (ms_ckpt_extra_uint(&h, "free_b1", 0, 1, &fb, err, sizeof err) < 0) {
             fprintf(stderr, "steeropt: --resume %s: %s\n", c.resume_dir, err);
@@ -370,8 +433,16 @@ int cmd_dlc(int argc, char **argv)
     o.lane_basis = lane_track ? MS_DLC_BASIS_TRACK : MS_DLC_BASIS_WIDTH;
     if (free_b1 && !range_given)
         ms_prob_dlc_b1_range(&o, &b1_range[0], &b1_range[1]);
+    c.any_axles = 1;   /* the lane change runs on any axle count; the angles say how many */
     if (setup_vehicle(&c))
         return USAGE_ERR;
+    if (c.resume_dir) {
+        const char *s = ms_ckpt_extra(&h, "angles_deg");
+        if (!s || parse_angles("checkpoint angles_deg", s, c.vehicle->n_axles, mdeg))
+            return 1;
+    } else if (resolve_angles(&aa, c.vehicle, c.vehicle_path, mdeg)) {
+        return USAGE_ERR;
+    }
     const ms_dlc_ranges ranges = wide ? ms_dlc_ranges_wide() : ms_dlc_ranges_thesis();
     if (!ms_prob_dlc_init_ex(&da.d, c.vehicle, &o, mdeg, b1, free_b1 != 0, b1_range[0], b1_range[1], &ranges))
         return need_4_axles();
@@ -383,10 +454,9 @@ int cmd_dlc(int argc, char **argv)
         if (ms_steercfg_for_vehicle(c.vehicle, mdeg, &cfg, &cres) != MS_CFG_OK) {
             char why[400];
             ms_steercfg_error_text(&cfg, &cres, why, sizeof why);
-            fprintf(stderr, "steeropt dlc: the maximum angles %.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f are not a valid "
-                            "steering configuration: %s\n",
-                    mdeg[0] / 1000.0, mdeg[1] / 1000.0, mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0,
-                    mdeg[5] / 1000.0, mdeg[6] / 1000.0, mdeg[7] / 1000.0, why);
+            char at[2 * MS_MAX_AXLES * 24];
+            fprintf(stderr, "steeropt dlc: the maximum angles %s are not a valid steering configuration: %s\n",
+                    angles_text(at, sizeof at, mdeg, c.vehicle->n_axles, "%.3f"), why);
             return USAGE_ERR;
         }
     }
@@ -414,9 +484,10 @@ int cmd_dlc(int argc, char **argv)
         return 1;
     a.files[0] = "best_params.txt";
     a.files[1] = "dlc.svg";   /* polished_params.txt only when the refinement ran: not listed */
-    add_extra(&a, "angles_deg", "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", mdeg[0] / 1000.0, mdeg[1] / 1000.0,
-              mdeg[2] / 1000.0, mdeg[3] / 1000.0, mdeg[4] / 1000.0, mdeg[5] / 1000.0, mdeg[6] / 1000.0,
-              mdeg[7] / 1000.0);
+    {
+        char at[2 * MS_MAX_AXLES * 24];
+        add_extra(&a, "angles_deg", "%s", angles_text(at, sizeof at, mdeg, c.vehicle->n_axles, "%.3f"));
+    }
     add_extra(&a, "free_b1", "%d", free_b1 ? 1 : 0);
     char g1[32], g2[32];
     if (free_b1)
@@ -434,6 +505,7 @@ int cmd_dlc(int argc, char **argv)
     if (speed_kmh != 80.0)
         add_extra(&a, "speed_kmh", "%s", shortest_g(g1, sizeof g1, speed_kmh));
     da.polish = (unsigned)polish;
+    da.vehicle_path = c.vehicle_path;
     da.d.margin_mm = margin;
     return run_ga(&a, &c, "build/steeropt-dlc");
 }

@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include "ms_cfgfile.h"
+#include "ms_lane_estimate.h"
 #include "ms_prob_calib.h"
 #include "ms_prob_dlc.h"
 #include "ms_prob_turn.h"
 #include "ms_test.h"
+#include "ms_vehfile.h"
 
 static int on_grid(double x, double step) { return fabs(x / step - round(x / step)) < 1e-6; }
 
@@ -371,6 +373,93 @@ static void test_dlc_pass_is_the_saved_replay(void)
     MS_CHECK(r.passed && r.cost_mm == 0.0);
 }
 
+/* The lane-change problem on any axle count the core allows: the shipped 3-axle and 6-axle examples with
+ * their documented angles (docs/maneuvers.md) at 50 km/h.  Init takes 2n angles (no default for them),
+ * they reach the run, and the seeded first individual (the model estimate on the grid) replays as
+ * `steersim dlc --vehicle V --angles A --params P --speed 50` runs it, a clean pass as on the 8x8. */
+static void test_dlc_any_axle_count(void)
+{
+    static const struct {
+        const char *path;
+        unsigned n;
+        int32_t mdeg[2 * MS_MAX_AXLES];
+    } veh[] = {
+        {"data/example6x6.veh", 3, {-27000, -8000, 20000, -23000, -6000, 16000}},
+        {"data/example12x12.veh", 6,
+         {-27000, -18000, -9000, 9000, 18000, 27000, -23000, -15000, -7500, 7500, 15000, 23000}},
+    };
+    for (size_t v = 0; v < sizeof veh / sizeof veh[0]; v++) {
+        ms_vehicle_params vp = ms_vehicle_ref8x8;
+        char err[512];
+        const int lrc = ms_vehfile_load(veh[v].path, &vp, err, sizeof err);
+        MS_CHECK_MSG(lrc == 0, "%s: %s", veh[v].path, err);
+        if (lrc)
+            continue;
+        MS_CHECK_EQ_INT(vp.n_axles, veh[v].n);
+        ms_dlc_opts o;
+        ms_dlc_opts_default(&o);
+        o.stop_after_course = true;
+        o.speed_mps = 50.0 / 3.6;
+        double lo, hi;
+        ms_prob_dlc_b1_range(&o, &lo, &hi);
+        ms_prob_dlc d;
+        /* the default angles are the 4-axle study's: none is guessed for another vehicle */
+        MS_CHECK(!ms_prob_dlc_init_ex(&d, &vp, &o, NULL, 3.25, true, lo, hi, NULL));
+        MS_CHECK(ms_prob_dlc_init_ex(&d, &vp, &o, veh[v].mdeg, 3.25, true, lo, hi, NULL));
+        for (unsigned k = 0; k < 2 * MS_MAX_AXLES; k++)
+            MS_CHECK_EQ_INT(d.angles_mdeg[k], k < 2 * veh[v].n ? veh[v].mdeg[k] : 0);
+        ms_lane_estimate est;
+        const char *why = NULL;
+        const int erc = ms_lane_estimate_run(&vp, veh[v].mdeg, &o, true, &est, &why);
+        MS_CHECK_MSG(erc == 0, "%s: no estimate: %s", veh[v].path, why ? why : "?");
+        if (erc)
+            continue;
+        MS_CHECK(ms_prob_dlc_seed(&d, &est.lp));
+        ms_ga_problem p;
+        ms_prob_dlc_problem(&d, &p);
+        ms_rng r;
+        ms_rng_seed(&r, 1);
+        double g[MS_DLC_GENES_MAX];
+        p.init(p.ctx, &r, g);   /* the first individual: the estimate on the 0.01 grid */
+        ms_dlc_replay rep;
+        (void)ms_prob_dlc_replay(&d, g, MS_DLC_GRID_DECIMALS, NULL, &rep);
+        ms_lane_params lp;
+        ms_prob_dlc_params(&d, rep.genes, &lp);
+        ms_dlc_opts whole = o;
+        whole.stop_after_course = false;   /* as steersim dlc --params replays it */
+        ms_dlc_result direct;
+        MS_CHECK_EQ_INT(ms_dlc_run_local(&vp, &whole, &lp, veh[v].mdeg, NULL, &direct), MS_DLC_OK);
+        MS_CHECK_EQ_INT(rep.status, MS_DLC_OK);
+        MS_CHECK(rep.res.cost_mm == direct.cost_mm);
+        MS_CHECK(rep.res.max_front_steer_deg[0] == direct.max_front_steer_deg[0]);
+        MS_CHECK_MSG(rep.passed && direct.passed && direct.cost_mm == 0.0,
+                     "%s: the estimate's first individual: cost %.3f mm", veh[v].path, direct.cost_mm);
+        printf("# %s: first individual cost %.3f mm, max L1 %.3f deg\n", veh[v].path, direct.cost_mm,
+               direct.max_front_steer_deg[0]);
+        /* other angles (axle 2's at half: the core steers it by the ratio of the maxima) give another
+         * run: the problem's angles are the ones used */
+        int32_t other[2 * MS_MAX_AXLES];
+        memcpy(other, veh[v].mdeg, sizeof other);
+        other[1] /= 2;
+        other[veh[v].n + 1] /= 2;
+        ms_prob_dlc d2;
+        MS_CHECK(ms_prob_dlc_init_ex(&d2, &vp, &o, other, 3.25, true, lo, hi, NULL));
+        ms_dlc_replay rep2;
+        (void)ms_prob_dlc_replay(&d2, g, MS_DLC_GRID_DECIMALS, NULL, &rep2);
+        MS_CHECK_EQ_INT(rep2.status, MS_DLC_OK);
+        MS_CHECK_MSG(rep2.res.max_lat_acc_g != rep.res.max_lat_acc_g,
+                     "%s: axle 2 at half gives the same max lat. acc. %.6f g", veh[v].path, rep2.res.max_lat_acc_g);
+        printf("# %s: max lat. acc. %.4f g, with axle 2's maxima at half %.4f g\n", veh[v].path,
+               rep.res.max_lat_acc_g, rep2.res.max_lat_acc_g);
+        /* the axle counts the core cannot take */
+        ms_vehicle_params bad = vp;
+        bad.n_axles = 1;
+        MS_CHECK(!ms_prob_dlc_init_ex(&d2, &bad, &o, veh[v].mdeg, 3.25, true, lo, hi, NULL));
+        bad.n_axles = MS_MAX_AXLES + 1;
+        MS_CHECK(!ms_prob_dlc_init_ex(&d2, &bad, &o, veh[v].mdeg, 3.25, true, lo, hi, NULL));
+    }
+}
+
 /* METHOD.md 1.1 and 1.2: the two configurations and their eight published figures. */
 static void test_calib_targets_and_apply(void)
 {
@@ -492,6 +581,7 @@ int main(void)
     MS_RUN(test_dlc_b1_range_from_course);
     MS_RUN(test_dlc_polish_margin);
     MS_RUN(test_dlc_pass_is_the_saved_replay);
+    MS_RUN(test_dlc_any_axle_count);
     MS_RUN(test_calib_targets_and_apply);
     MS_RUN(test_builtin_vehicle_is_the_calibration);
     MS_RUN(test_cfgfile_roundtrip_and_errors);

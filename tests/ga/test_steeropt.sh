@@ -394,3 +394,55 @@ if cmp -s "$T/sm1/generations.csv" "$T/sm2/generations.csv" && [ -n "$(key "$T/s
 else
   fail dlc_start_from_model_threads_and_usage "exit $rc3: $(cat "$T/sm3.err")"
 fi
+
+# 15. steeropt dlc on vehicles other than 4 axles: the 3-axle example with its documented angles
+# (docs/maneuvers.md) at 50 km/h, where the estimate passes by itself: the run ends after generation 0
+# as on the 8x8, the checkpoint keeps the 6 angles and the replay line (with --vehicle) passes in
+# steersim dlc; without angles, or with 4-axle ones, the vehicle is refused with the option named.
+V6=data/example6x6.veh
+A6=-27,-8,20,-23,-6,16
+$SO dlc --vehicle $V6 --angles $A6 --start-from-model --speed 50 --pop 6 --max-gen 3 --polish 0 --seed 3 \
+  --threads 2 --quiet --out "$T/x6" > "$T/x6.txt" 2> "$T/x6.err"; rc=$?
+est=$(key "$T/x6.txt" est_params)
+row=$(sed -n 2p "$T/x6/generations.csv" | cut -d, -f8-)
+want=$(echo "$est" | awk -F, '{printf "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f", $2, $1, $3, $4, $5, $6, $7, $8}')
+got=$(echo "$row" | awk -F, '{printf "%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f", $1, $2, $3, $4, $5, $6, $7, $8}')
+rp=$(key "$T/x6.txt" replay)
+best=$(key "$T/x6.txt" best_params)
+ss_ok=0
+if [ "$rp" = "steersim dlc --vehicle $V6 --angles $A6 --params $best --speed 50" ]; then
+  build/steersim dlc --vehicle $V6 --angles $A6 --params "$best" --speed 50 > "$T/x6ss.txt" 2>&1 \
+    && [ "$(key "$T/x6ss.txt" passed)" = 1 ] && [ "$(key "$T/x6ss.txt" cost)" = 0.0 ] && ss_ok=1
+fi
+if [ $rc -eq 0 ] && [ -n "$est" ] && [ "$got" = "$want" ] && [ "$(key "$T/x6.txt" generations)" = 0 ] \
+   && [ "$(key "$T/x6.txt" evaluations)" = 6 ] && [ "$(key "$T/x6.txt" ga_passed)" = 1 ] \
+   && [ "$(key "$T/x6.txt" refined)" = 0 ] && [ "$(key "$T/x6.txt" passed)" = 1 ] \
+   && [ "$(key "$T/x6.txt" cost_mm)" = 0.000 ] && [ $ss_ok = 1 ] \
+   && grep -q '^extra angles_deg -27.000,-8.000,20.000,-23.000,-6.000,16.000$' "$T/x6/checkpoint.txt"; then
+  pass dlc_3_axles_start_from_model
+else
+  fail dlc_3_axles_start_from_model "exit $rc est '$est' first '$got' want '$want' replay '$rp' steersim $ss_ok $(head -2 "$T/x6.err")"
+fi
+# resume on the 3-axle vehicle: the checkpoint's 6 angles and vehicle, bit-identical to one run
+$SO dlc --vehicle $V6 --angles $A6 --speed 50 --pop 6 --max-gen 1 --polish 0 --seed 5 --threads 1 --quiet \
+  --out "$T/x6r" > /dev/null 2>&1
+$SO dlc --resume "$T/x6r" --max-gen 2 --threads 2 --quiet > "$T/x6r.txt" 2> "$T/x6r.err"; rr=$?
+$SO dlc --vehicle $V6 --angles $A6 --speed 50 --pop 6 --max-gen 2 --polish 0 --seed 5 --threads 1 --quiet \
+  --out "$T/x6u" > /dev/null 2>&1
+if [ $rr -eq 0 ] && cmp -s "$T/x6r/generations.csv" "$T/x6u/generations.csv" \
+   && [ "$(key "$T/x6r.txt" generations)" = 2 ]; then
+  pass dlc_3_axles_resume
+else
+  fail dlc_3_axles_resume "exit $rr $(head -2 "$T/x6r.err")"
+fi
+$SO dlc --vehicle $V6 --quiet --out "$T/x6n" > /dev/null 2> "$T/x6n.err"; r1=$?
+$SO dlc --vehicle $V6 --config original --quiet --out "$T/x6n" > /dev/null 2> "$T/x6o.err"; r2=$?
+$SO dlc --vehicle data/example12x12.veh --angles -29,-16,13.7,27,-26.5,-13.6,8.39,23 --quiet \
+  --out "$T/x6n" > /dev/null 2> "$T/x12.err"; r3=$?
+if [ $r1 = 2 ] && grep -q "^steeropt dlc: --vehicle $V6 has 3 axles: give its maximum angles with --angles L1,..,L3,R1,..,R3 (6 values, deg, thesis signs) or --config FILE" "$T/x6n.err" \
+   && [ $r2 = 2 ] && grep -q -- '--config original: .* for 4 axles, the vehicle has 3' "$T/x6o.err" \
+   && [ $r3 = 2 ] && grep -q -- '--angles has 8 values, the vehicle needs 12' "$T/x12.err" && [ ! -e "$T/x6n" ]; then
+  pass dlc_other_axles_need_their_angles
+else
+  fail dlc_other_axles_need_their_angles "exit $r1/$r2/$r3: $(cat "$T/x6n.err" "$T/x6o.err" "$T/x12.err")"
+fi
