@@ -46,6 +46,8 @@ run steeropt_turn_penalty - '@D/best.cfg @D/generations.csv' -- $O turn --fitnes
 run steeropt_dlc - '@D/best_params.txt @D/checkpoint.txt @D/generations.csv @D/dlc.svg' -- $O dlc --max-gen 3 --seed 2 --polish 0 --threads 2 --quiet --out @D
 run steeropt_dlc_free - '@D/best_params.txt @D/polished_params.txt @D/generations.csv' -- $O dlc --free-b1 --gene-ranges wide --lane-basis track --polish 30 --pop 8 --max-gen 2 --config original --threads 2 --quiet --out @D
 run steeropt_dlc_fixed_b1 - '@D/best_params.txt @D/checkpoint.txt' -- $O dlc --b1 3.25 --polish 0 --pop 8 --max-gen 2 --threads 2 --quiet --out @D
+# (the checkpoint and vehicle= hold the vehicle file's absolute path: not recorded)
+run steeropt_dlc_6x6_model '^vehicle=' '@D/best_params.txt @D/generations.csv' -- $O dlc --vehicle data/example6x6.veh --angles -27,-8,20,-23,-6,16 --start-from-model --speed 50 --pop 6 --max-gen 3 --polish 0 --seed 3 --threads 2 --quiet --out @D
 # the thesis's three lane-change studies with default settings (README "The lane-change study")
 DLC_FILES='@D/best_params.txt @D/polished_params.txt @D/checkpoint.txt @D/generations.csv @D/dlc.svg'
 run steeropt_dlc_study_original - "$DLC_FILES" -- $O dlc --config original --threads 2 --quiet --out @D
