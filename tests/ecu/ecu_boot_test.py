@@ -113,6 +113,14 @@ class Gdb:
         self.s.sendall(b"\x03")
         return self._packet()
 
+    def kill(self):
+        # "k" has no reply: the stub ends QEMU and closes the socket, so the close may
+        # come before, during or after our ack of anything in flight (EPIPE, EOF).
+        try:
+            self.s.sendall(b"$k#6b")
+        except OSError:
+            pass
+
     def monitor(self, text):
         return self.cmd("qRcmd," + text.encode().hex())
 
@@ -320,7 +328,7 @@ def main():
               "record pending %d" % (d3["periods"], d3["fault_before_reset"],
                                      d3["last_fault_exception"], d3["last_fault_cfsr"],
                                      d3["faults_total"], rec2["pending"]))
-        g.cmd("k")
+        g.kill()
     except (OSError, EOFError, socket.timeout) as e:
         check("gdb_session", False, "%s: %s" % (type(e).__name__, e))
     finally:
