@@ -296,13 +296,14 @@ static int opt_b1_range(const char *prog, const char *opt, const char *val, void
 }
 
 static const char dlc_help[] =
-    "usage: steeropt dlc [--angles L1,..,R4 | --config original|FILE] [options]\n"
+    "usage: steeropt dlc [--angles L1,..,Rn | --config original|FILE] [options]\n"
     "Tune eq. 5.1 until the vehicle passes the NATO double lane change at 80 km/h (--speed) cleanly (the run\n"
     "ends at the first clean pass, cost 0) with the given maximum angles (default: the thesis's\n"
-    "lane-change angles L1 29, R1 26.5, L2 16, R2 13.6 deg).  Fitness = -cost (mm).  8 genes:\n"
-    "b1 is free in a range around the time the CoG reaches the course (METHOD.md 5).\n"
-    "  --angles L1,..,R4    maximum angles (deg, thesis signs)\n"
-    "  --config original|FILE  maximum angles from METHOD.md 1.1 or a steeropt best.cfg\n"
+    "lane-change angles L1 29, R1 26.5, L2 16, R2 13.6 deg; a vehicle of another axle count, 2 .. 6,\n"
+    "needs its own).  Fitness = -cost (mm).  8 genes: b1 is free in a range around the time the CoG\n"
+    "reaches the course (METHOD.md 5).\n"
+    "  --angles L1,..,Rn    the vehicle's 2n maximum angles (deg, thesis signs)\n"
+    "  --config original|FILE  maximum angles from METHOD.md 1.1 (4 axles) or a steeropt best.cfg\n"
     "  --b1 S               fix the first-peak time instead (7 genes; the thesis's literal setting\n"
     "                       is 3.25 s); the construction rules of d1, b2, d2 are relative to it\n"
     "  --b1-range LO,HI     the free b1's range (default: course entry - 0.5 s .. + 1.5 s,\n"
